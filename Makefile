@@ -1,0 +1,123 @@
+# msyn — muscle-synergy control for ODE.
+#   make              library (static + shared) and the msyn CLI into build/
+#   make test         build and run every test (cmocka), then the embed example
+#   make demo         the main job on the bundled data, output under out/
+#   make bench        benchmarks, figures in build/bench.json
+#   make install PREFIX=/usr/local
+#   make SANITIZE=1 test   the same tests under ASan + UBSan (objects in build/san/)
+#   make clean
+# Missing Debian packages are installed by the targets themselves when run as
+# root, otherwise the exact apt-get command is printed and make stops.
+
+PKGS     := libode-dev libnlopt-dev libccd-dev libcmocka-dev pkg-config \
+            libopenblas-dev liblapacke-dev libjson-c-dev libcairo2-dev \
+            libplplot-dev plplot-driver-cairo
+PC_LIBS  := ode nlopt ccd cmocka lapacke openblas json-c cairo plplot
+
+PREFIX   ?= /usr/local
+BUILD    := build
+ifeq ($(SANITIZE),1)
+BUILD    := build/san
+SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+endif
+
+CC       ?= cc
+OPT      ?= -O2
+WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Werror=implicit-function-declaration
+CFLAGS   += $(OPT) -g -fPIC $(WARN) -D_DEFAULT_SOURCE $(SANFLAGS) \
+            -Icore -Iplugin -Imodels -Idemos
+LDFLAGS  += $(SANFLAGS)
+
+LIB_SRC  := $(wildcard core/*.c plugin/*.c models/*.c)
+CLI_SRC  := $(wildcard demos/*.c)
+TEST_SRC := $(wildcard tests/test_*.c)
+BENCH_SRC:= $(wildcard tests/bench/*.c)
+HEADERS  := $(wildcard core/*.h plugin/*.h models/*.h)
+
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
+CLI_LIB_OBJ := $(filter-out $(BUILD)/obj/demos/msyn.o,$(CLI_OBJ))
+TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+BENCH    := $(BUILD)/bench/bench
+
+.PHONY: all deps test demo bench install clean data
+all: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
+
+# --- Debian packages ------------------------------------------------------
+# Compile and link flags come from pkg-config once the packages are present;
+# the flags file is a make include, so it is (re)made before anything else.
+ifeq ($(filter clean,$(MAKECMDGOALS)),)
+-include $(BUILD)/flags.mk
+endif
+
+$(BUILD)/flags.mk: Makefile
+	@missing=""; for p in $(PKGS); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "msyn: installing Debian packages:$$missing"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
+	  else \
+	    echo "msyn: missing Debian packages. Run:"; \
+	    echo "  sudo apt-get install -y$$missing"; exit 1; \
+	  fi; \
+	fi
+	@mkdir -p $(BUILD)
+	@echo "PKG_CFLAGS := $$(pkg-config --cflags $(PC_LIBS))" > $@.tmp
+	@echo "PKG_LIBS := $$(pkg-config --libs $(PC_LIBS)) -lm" >> $@.tmp
+	@mv $@.tmp $@
+
+deps: $(BUILD)/flags.mk
+
+# --- library and CLI ------------------------------------------------------
+$(BUILD)/obj/%.o: %.c $(HEADERS) $(wildcard demos/*.h) | $(BUILD)/flags.mk
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"
+	@$(CC) $(CFLAGS) $(PKG_CFLAGS) -c $< -o $@
+
+$(BUILD)/libmsyn.a: $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/libmsyn.so: $(LIB_OBJ)
+	$(CC) -shared $(LDFLAGS) -o $@ $^ $(PKG_LIBS)
+
+$(BUILD)/msyn: $(CLI_OBJ) $(BUILD)/libmsyn.a
+	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
+
+# --- tests ----------------------------------------------------------------
+# Each tests/test_X.c is one program; tests may use the CLI's helpers too.
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
+
+$(BUILD)/embed: demos/embed/embed.c $(BUILD)/libmsyn.a | $(BUILD)/flags.mk
+	$(CC) $(CFLAGS) $(PKG_CFLAGS) -o $@ $< $(BUILD)/libmsyn.a $(LDFLAGS) $(PKG_LIBS)
+
+test: $(TESTS) $(BUILD)/msyn $(wildcard demos/embed/embed.c:demos/embed/%.c=$(BUILD)/%)
+	@MSYN=$(BUILD)/msyn sh tests/run.sh $(TESTS) $(wildcard demos/embed/embed.c:demos/embed/%.c=$(BUILD)/%)
+
+# --- demo, bench, data ----------------------------------------------------
+demo: $(BUILD)/msyn
+	$(BUILD)/msyn demo --out out/demo
+
+$(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(PKG_LIBS)
+
+bench: $(BENCH)
+	$(BENCH) --json $(BUILD)/bench.json --cflags "$(OPT) $(SANFLAGS)"
+
+# --- install --------------------------------------------------------------
+install: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
+	install -d $(DESTDIR)$(PREFIX)/include/msyn $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin
+	install -m 644 $(HEADERS) $(DESTDIR)$(PREFIX)/include/msyn/
+	install -m 644 $(BUILD)/libmsyn.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(BUILD)/libmsyn.so $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(BUILD)/msyn $(DESTDIR)$(PREFIX)/bin/
+	sed -e 's|@PREFIX@|$(PREFIX)|' models/msyn.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/msyn.pc
+
+clean:
+	rm -rf build out

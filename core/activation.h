@@ -1,0 +1,23 @@
+// Activation dynamics (paper eq. 11): excitation u -> neural state e -> activation a.
+//   de/dt = (u - e)/tau_ne,  da/dt = (e - a)/tau_act if e >= a else (e - a)/tau_deact
+#ifndef MSYN_ACTIVATION_H
+#define MSYN_ACTIVATION_H
+
+/// Time constants of eq. 11 (seconds).
+typedef struct msyn_activation_params {
+    double tau_ne;    ///< neural excitation time constant (default 1 ms)
+    double tau_act;   ///< activation time constant (default 50 ms)
+    double tau_deact; ///< deactivation time constant (default 50 ms)
+} msyn_activation_params;
+
+/// The design's defaults: tau_ne = 1 ms, tau_act = tau_deact = 50 ms.
+msyn_activation_params msyn_default_activation_params(void);
+
+/// Advance (e, a) by dt with u held constant over the step.
+/// Exact solution of the linear system for the time constant chosen by the
+/// sign of e(t + dt) - a(t) (an exponential integrator): unconditionally stable,
+/// exact whenever tau_act == tau_deact or e - a keeps its sign over the step.
+void msyn_activation_step(const msyn_activation_params *p, double u, double dt,
+                          double *e, double *a);
+
+#endif

@@ -1,0 +1,283 @@
+#include "csv_table.h"
+#include "atomic_write.h"
+#include "errors.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char *read_all(const char *path, char *err, size_t n, int *rc)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        *rc = msyn_fail(err, n, MSYN_EIO, "%s: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap);
+    for (size_t got; buf && (got = fread(buf + len, 1, cap - len - 1, fp)) > 0;) {
+        len += got;
+        if (cap - len < 2) {
+            char *nb = realloc(buf, cap *= 2);
+            if (!nb)
+                free(buf);
+            buf = nb;
+        }
+    }
+    int bad = ferror(fp);
+    fclose(fp);
+    if (!buf || bad) {
+        free(buf);
+        *rc = msyn_fail(err, n, MSYN_EIO, "%s: read failed", path);
+        return NULL;
+    }
+    buf[len] = '\0';
+    if (memchr(buf, '\0', len)) {
+        free(buf);
+        *rc = msyn_fail(err, n, MSYN_EPARSE, "%s: binary data (NUL byte), not a CSV file", path);
+        return NULL;
+    }
+    return buf;
+}
+
+// Split s in place at commas; trims blanks and a trailing CR. Returns the cell count.
+static int split(char *s, char **cells, int max)
+{
+    int k = 0;
+    for (char *p = s;;) {
+        char *c = strchr(p, ',');
+        if (c)
+            *c = '\0';
+        while (*p == ' ' || *p == '\t')
+            p++;
+        char *e = p + strlen(p);
+        while (e > p && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r'))
+            *--e = '\0';
+        if (k < max)
+            cells[k] = p;
+        k++;
+        if (!c)
+            return k;
+        p = c + 1;
+    }
+}
+
+static int count_cells(const char *s)
+{
+    int k = 1;
+    for (; *s; s++)
+        k += *s == ',';
+    return k;
+}
+
+static int blank(const char *s)
+{
+    for (; *s; s++)
+        if (*s != ' ' && *s != '\t' && *s != '\r')
+            return 0;
+    return 1;
+}
+
+static char *dup(const char *s)
+{
+    char *d = malloc(strlen(s) + 1);
+    return d ? strcpy(d, s) : NULL;
+}
+
+int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err, size_t n)
+{
+    memset(t, 0, sizeof *t);
+    int rc = 0;
+    char *buf = read_all(path, err, n, &rc);
+    if (!buf)
+        return rc;
+    char *line = buf, *next;
+    int lineno = 1;
+    next = strchr(line, '\n');
+    if (next)
+        *next++ = '\0';
+    if (blank(line)) {
+        free(buf);
+        return msyn_fail(err, n, MSYN_EPARSE, "%s:1: empty file or empty header line", path);
+    }
+    int ncell = count_cells(line);
+    int off = with_labels ? 1 : 0;
+    if (ncell - off < 1) {
+        free(buf);
+        return msyn_fail(err, n, MSYN_EPARSE, "%s:1: header has no data column", path);
+    }
+    char **cells = malloc(sizeof(char *) * (size_t)ncell);
+    size_t cap = 1024;
+    t->n_cols = ncell - off;
+    t->names = calloc((size_t)t->n_cols, sizeof(char *));
+    t->data = malloc(sizeof(double) * cap * (size_t)t->n_cols);
+    if (with_labels)
+        t->row_label = malloc(sizeof(char *) * cap);
+    if (!cells || !t->names || !t->data || (with_labels && !t->row_label)) {
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "%s: out of memory", path);
+        goto done;
+    }
+    split(line, cells, ncell);
+    if (with_labels)
+        t->label_header = dup(cells[0]);
+    for (int c = 0; c < t->n_cols; c++) {
+        if (!cells[c + off][0]) {
+            rc = msyn_fail(err, n, MSYN_EPARSE, "%s:1:%d: empty column name", path, c + off + 1);
+            goto done;
+        }
+        t->names[c] = dup(cells[c + off]);
+        for (int d = 0; d < c; d++)
+            if (strcmp(t->names[d], t->names[c]) == 0) {
+                rc = msyn_fail(err, n, MSYN_EPARSE, "%s:1:%d: column '%s' appears twice", path,
+                               c + off + 1, t->names[c]);
+                goto done;
+            }
+    }
+    for (line = next; line; line = next) {
+        lineno++;
+        next = strchr(line, '\n');
+        if (next)
+            *next++ = '\0';
+        if (blank(line))
+            continue;
+        int k = count_cells(line);
+        if (k != ncell) {
+            rc = msyn_fail(err, n, MSYN_EPARSE, "%s:%d: %d fields, the header has %d", path, lineno,
+                           k, ncell);
+            goto done;
+        }
+        if ((size_t)t->n_rows == cap) {
+            cap *= 2;
+            double *nd = realloc(t->data, sizeof(double) * cap * (size_t)t->n_cols);
+            if (nd)
+                t->data = nd;
+            char **nl = with_labels ? realloc(t->row_label, sizeof(char *) * cap) : NULL;
+            if (nl)
+                t->row_label = nl;
+            if (!nd || (with_labels && !nl)) {
+                rc = msyn_fail(err, n, MSYN_ENOMEM, "%s: out of memory", path);
+                goto done;
+            }
+        }
+        split(line, cells, ncell);
+        if (with_labels)
+            t->row_label[t->n_rows] = dup(cells[0]);
+        double *row = t->data + (size_t)t->n_rows * (size_t)t->n_cols;
+        t->n_rows++;
+        for (int c = 0; c < t->n_cols; c++) {
+            const char *s = cells[c + off];
+            char *end;
+            errno = 0;
+            double v = strtod(s, &end);
+            if (!s[0] || *end) {
+                rc = msyn_fail(err, n, MSYN_EPARSE, "%s:%d:%d (%s): '%s' is not a number", path,
+                               lineno, c + off + 1, t->names[c], s);
+                goto done;
+            }
+            if (!isfinite(v)) {
+                rc = msyn_fail(err, n, MSYN_EPARSE, "%s:%d:%d (%s): '%s' is not finite", path,
+                               lineno, c + off + 1, t->names[c], s);
+                goto done;
+            }
+            row[c] = v;
+        }
+    }
+    if (t->n_rows == 0)
+        rc = msyn_fail(err, n, MSYN_EPARSE, "%s:2: no data rows after the header", path);
+done:
+    free(cells);
+    free(buf);
+    if (rc)
+        msyn_table_free(t);
+    return rc;
+}
+
+int msyn_table_check_time(const msyn_table *t, const char *path, int min_rows, char *err, size_t n)
+{
+    if (t->n_cols < 1 || strcmp(t->names[0], "time_s") != 0)
+        return msyn_fail(err, n, MSYN_EPARSE, "%s:1:1: first column must be 'time_s', not '%s'", path,
+                         t->n_cols ? t->names[0] : "");
+    if (t->n_rows < min_rows)
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %d samples, at least %d needed", path, t->n_rows,
+                         min_rows);
+    for (int r = 1; r < t->n_rows; r++)
+        if (!(t->data[(size_t)r * (size_t)t->n_cols] > t->data[(size_t)(r - 1) * (size_t)t->n_cols]))
+            return msyn_fail(err, n, MSYN_EPARSE,
+                             "%s: data row %d (time_s): time %g does not increase (previous %g)", path,
+                             r + 1, t->data[(size_t)r * (size_t)t->n_cols],
+                             t->data[(size_t)(r - 1) * (size_t)t->n_cols]);
+    return 0;
+}
+
+int msyn_table_column(const msyn_table *t, const char *name)
+{
+    for (int c = 0; c < t->n_cols; c++)
+        if (strcmp(t->names[c], name) == 0)
+            return c;
+    return -1;
+}
+
+int msyn_table_init(msyn_table *t, int n_rows, int n_cols, const char *const *names,
+                    const char *label_header, const char *const *row_labels)
+{
+    memset(t, 0, sizeof *t);
+    t->n_rows = n_rows;
+    t->n_cols = n_cols;
+    t->names = calloc((size_t)n_cols, sizeof(char *));
+    t->data = calloc((size_t)n_rows * (size_t)n_cols + 1, sizeof(double));
+    if (!t->names || !t->data)
+        goto oom;
+    for (int c = 0; c < n_cols; c++)
+        if (!(t->names[c] = dup(names[c])))
+            goto oom;
+    if (row_labels) {
+        t->label_header = dup(label_header ? label_header : "name");
+        t->row_label = calloc((size_t)n_rows, sizeof(char *));
+        if (!t->label_header || !t->row_label)
+            goto oom;
+        for (int r = 0; r < n_rows; r++)
+            if (!(t->row_label[r] = dup(row_labels[r])))
+                goto oom;
+    }
+    return 0;
+oom:
+    msyn_table_free(t);
+    return MSYN_ENOMEM;
+}
+
+int msyn_table_write(const char *path, const msyn_table *t, int digits, char *err, size_t n)
+{
+    msyn_atomic_file f;
+    int rc = msyn_atomic_open(&f, path, err, n);
+    if (rc)
+        return rc;
+    if (t->row_label)
+        fprintf(f.fp, "%s,", t->label_header ? t->label_header : "name");
+    for (int c = 0; c < t->n_cols; c++)
+        fprintf(f.fp, "%s%s", t->names[c], c + 1 < t->n_cols ? "," : "\n");
+    for (int r = 0; r < t->n_rows; r++) {
+        if (t->row_label)
+            fprintf(f.fp, "%s,", t->row_label[r]);
+        for (int c = 0; c < t->n_cols; c++)
+            fprintf(f.fp, "%.*g%s", digits, t->data[(size_t)r * (size_t)t->n_cols + (size_t)c],
+                    c + 1 < t->n_cols ? "," : "\n");
+    }
+    return msyn_atomic_commit(&f, err, n);
+}
+
+void msyn_table_free(msyn_table *t)
+{
+    if (t->names)
+        for (int c = 0; c < t->n_cols; c++)
+            free(t->names[c]);
+    if (t->row_label)
+        for (int r = 0; r < t->n_rows; r++)
+            free(t->row_label[r]);
+    free(t->names);
+    free(t->row_label);
+    free(t->label_header);
+    free(t->data);
+    memset(t, 0, sizeof *t);
+}

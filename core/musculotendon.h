@@ -1,0 +1,39 @@
+// A Hill-type musculotendon unit on a pulley of constant moment arm (paper
+// eqs. 3-9): rigid tendon, no pennation. Plain numbers in, plain numbers out.
+#ifndef MSYN_MUSCULOTENDON_H
+#define MSYN_MUSCULOTENDON_H
+
+#include "curves.h"
+
+/// Parameters of one musculotendon unit (SI units, angles in radians).
+typedef struct msyn_mt_params {
+    double f0;         ///< maximum isometric force F0 (N)
+    double l_opt;      ///< optimal fibre length l_o (m)
+    double l_tendon;   ///< tendon length l_t (m), rigid
+    double l_rest;     ///< fibre length at the rest angle, l_mr (m)
+    double moment_arm; ///< r (m); positive when the muscle flexes the DOF
+    double q_rest;     ///< rest angle q_r (rad)
+    double v_max;      ///< maximum shortening velocity, in l_opt per second
+    msyn_curve_set curves;
+} msyn_mt_params;
+
+/// Kinematic and kinetic outputs of one unit at one instant.
+typedef struct msyn_mt_output {
+    double fiber_length;   ///< l_m (m)
+    double fiber_velocity; ///< dl_m/dt (m/s), negative when shortening
+    double force;          ///< F_m (N), eq. 9
+    double torque;         ///< F_m r (N m), eq. 8
+} msyn_mt_output;
+
+/// Musculotendon length l_mt = l_mtr - r (q - q_r), l_mtr = l_mr + l_t (eqs. 3-5).
+double msyn_mt_length(const msyn_mt_params *p, double q);
+/// Fibre length l_m = l_mt - l_t (eq. 6).
+double msyn_fiber_length(const msyn_mt_params *p, double q);
+/// Fibre velocity dl_m/dt = -r dq/dt (eq. 7).
+double msyn_fiber_velocity(const msyn_mt_params *p, double qdot);
+/// Fibre force F_m = [f_p + a f_l f_v] F0 (eq. 9) at length l_m, velocity dl_m/dt.
+double msyn_muscle_force(const msyn_mt_params *p, double a, double l_m, double dl_m);
+/// Everything at joint angle q, rate qdot and activation a; torque = F_m r (eq. 8).
+msyn_mt_output msyn_mt_evaluate(const msyn_mt_params *p, double a, double q, double qdot);
+
+#endif

@@ -1,0 +1,40 @@
+// msyn: the command-line tool. One program, one subcommand per job.
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static const struct {
+    const char *name;
+    msyn_command_fn fn;
+    const char *summary;
+} commands[] = {
+    {"demo", msyn_cmd_demo, "the main job on the bundled data: table + figures"},
+};
+
+static void usage(FILE *fp)
+{
+    fprintf(fp, "usage: msyn COMMAND [OPTIONS]   (msyn COMMAND --help for its options)\n\n"
+                "Muscle-synergy control of rigid-body characters in ODE.\n\ncommands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fprintf(fp, "\nexit status: 0 success, 1 internal failure, 2 bad input\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return MSYN_EXIT_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(argv[1], commands[i].name))
+            return commands[i].fn(argc - 1, argv + 1);
+    fprintf(stderr, "msyn: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return MSYN_EXIT_BAD_INPUT;
+}

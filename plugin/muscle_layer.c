@@ -1,0 +1,243 @@
+#include "muscle_layer.h"
+#include "synergy.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { STATE_ARRAYS = 9 };
+
+msyn_muscle_def msyn_default_muscle_def(void)
+{
+    // Biceps long head of the design's table (MoBL-ARMS 4.1); joint must be set.
+    return (msyn_muscle_def){
+        .name = "muscle", .joint = NULL, .axis_sign = 1, .f0 = 525.1, .l_opt = 0.1157,
+        .l_tendon = 0.2723, .l_rest = 0.1157, .moment_arm = 0.03, .q_rest = 0.0,
+        .v_max = 10.0, .curves = MSYN_CURVES_DEGROOTE2016};
+}
+
+msyn_model_def msyn_default_model_def(void)
+{
+    return (msyn_model_def){.muscles = NULL, .n_muscles = 0,
+                            .activation = msyn_default_activation_params(),
+                            .synergies = NULL, .n_synergies = 0};
+}
+
+static int positive(double x) { return isfinite(x) && x > 0.0; }
+
+static int check_muscle(const msyn_muscle_def *m, int i, char *err, size_t n)
+{
+    const char *nm = m->name ? m->name : "?";
+    if (!m->name || !m->name[0] || strlen(m->name) >= MSYN_NAME_MAX)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %d: name must have 1..%d characters", i,
+                         MSYN_NAME_MAX - 1);
+    if (!m->joint)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint is null", nm);
+    if (dJointGetType(m->joint) != dJointTypeHinge)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint is not a hinge (type %d)", nm,
+                         (int)dJointGetType(m->joint));
+    if (m->axis_sign != 1 && m->axis_sign != -1)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: axis_sign %d is not +1 or -1", nm,
+                         m->axis_sign);
+    if (!positive(m->f0))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: f0 = %g must be finite and > 0", nm, m->f0);
+    if (!positive(m->l_opt))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: l_opt = %g must be finite and > 0", nm,
+                         m->l_opt);
+    if (!isfinite(m->l_tendon) || m->l_tendon < 0.0)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: l_tendon = %g must be finite and >= 0",
+                         nm, m->l_tendon);
+    double ratio = m->l_rest / m->l_opt;
+    if (!(ratio > 0.8 && ratio < 1.2))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: l_rest/l_opt = %g is outside (0.8, 1.2) (eq. 12)", nm, ratio);
+    if (!isfinite(m->moment_arm) || m->moment_arm == 0.0)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: moment_arm = %g must be finite and non-zero",
+                         nm, m->moment_arm);
+    if (!isfinite(m->q_rest) || fabs(m->q_rest) > M_PI)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: q_rest = %g rad is outside [-pi, pi]", nm,
+                         m->q_rest);
+    if (!positive(m->v_max))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: v_max = %g must be finite and > 0", nm,
+                         m->v_max);
+    if (m->curves != MSYN_CURVES_DEGROOTE2016 && m->curves != MSYN_CURVES_THELEN2003)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: unknown curve set %d", nm, (int)m->curves);
+    return 0;
+}
+
+static int check_def(const msyn_model_def *d, char *err, size_t n)
+{
+    if (!d || d->n_muscles <= 0 || !d->muscles)
+        return msyn_fail(err, n, MSYN_EINVAL, "model: needs at least one muscle");
+    const msyn_activation_params *a = &d->activation;
+    if (!positive(a->tau_ne) || !positive(a->tau_act) || !positive(a->tau_deact))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "activation: tau_ne, tau_act, tau_deact must be finite and > 0 "
+                         "(got %g, %g, %g)", a->tau_ne, a->tau_act, a->tau_deact);
+    for (int i = 0; i < d->n_muscles; i++) {
+        int rc = check_muscle(&d->muscles[i], i, err, n);
+        if (rc)
+            return rc;
+        for (int j = 0; j < i; j++)
+            if (strcmp(d->muscles[i].name, d->muscles[j].name) == 0)
+                return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: name used twice", d->muscles[i].name);
+    }
+    if (d->n_synergies < 0 || (d->n_synergies > 0 && !d->synergies))
+        return msyn_fail(err, n, MSYN_EINVAL, "synergies: %d columns but no matrix", d->n_synergies);
+    for (int i = 0; i < d->n_muscles * d->n_synergies; i++)
+        if (!isfinite(d->synergies[i]) || d->synergies[i] < 0.0)
+            return msyn_fail(err, n, MSYN_EINVAL, "synergies: W[%d][%d] = %g must be finite and >= 0",
+                             i / d->n_synergies, i % d->n_synergies, d->synergies[i]);
+    return 0;
+}
+
+msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_len)
+{
+    if (check_def(def, err, err_len))
+        return NULL;
+    int n = def->n_muscles, k = def->n_synergies;
+    msyn_model *m = calloc(1, sizeof *m);
+    if (!m)
+        return NULL;
+    m->n_muscles = n;
+    m->n_synergies = k;
+    m->name = calloc((size_t)n, sizeof *m->name);
+    m->joint = calloc((size_t)n, sizeof *m->joint);
+    m->axis_sign = calloc((size_t)n, sizeof *m->axis_sign);
+    m->params = calloc((size_t)n, sizeof *m->params);
+    m->W = k ? malloc(sizeof(double) * (size_t)(n * k)) : NULL;
+    if (!m->name || !m->joint || !m->axis_sign || !m->params || (k && !m->W)) {
+        msyn_model_destroy(m);
+        msyn_fail(err, err_len, MSYN_ENOMEM, "model: out of memory");
+        return NULL;
+    }
+    m->activation = def->activation;
+    for (int i = 0; i < n; i++) {
+        const msyn_muscle_def *d = &def->muscles[i];
+        strcpy(m->name[i], d->name);
+        m->joint[i] = d->joint;
+        m->axis_sign[i] = d->axis_sign;
+        m->params[i] = (msyn_mt_params){.f0 = d->f0, .l_opt = d->l_opt, .l_tendon = d->l_tendon,
+                                        .l_rest = d->l_rest, .moment_arm = d->moment_arm,
+                                        .q_rest = d->q_rest, .v_max = d->v_max, .curves = d->curves};
+    }
+    if (k)
+        memcpy(m->W, def->synergies, sizeof(double) * (size_t)(n * k));
+    return m;
+}
+
+void msyn_model_destroy(msyn_model *m)
+{
+    if (!m)
+        return;
+    free(m->name);
+    free(m->joint);
+    free(m->axis_sign);
+    free(m->params);
+    free(m->W);
+    free(m);
+}
+
+int msyn_model_find_muscle(const msyn_model *m, const char *name)
+{
+    for (int i = 0; name && i < m->n_muscles; i++)
+        if (strcmp(m->name[i], name) == 0)
+            return i;
+    return -1;
+}
+
+msyn_state *msyn_state_create(const msyn_model *model)
+{
+    msyn_state *s = calloc(1, sizeof *s);
+    if (!s)
+        return NULL;
+    int n = model->n_muscles;
+    s->n_muscles = n;
+    s->buf_ = calloc((size_t)(STATE_ARRAYS * n), sizeof(double));
+    if (!s->buf_) {
+        free(s);
+        return NULL;
+    }
+    double **arr[STATE_ARRAYS] = {&s->input, &s->neural, &s->activation, &s->q, &s->qdot,
+                                  &s->fiber_length, &s->fiber_velocity, &s->force, &s->torque};
+    for (int i = 0; i < STATE_ARRAYS; i++)
+        *arr[i] = s->buf_ + i * n;
+    return s;
+}
+
+void msyn_state_reset(msyn_state *s)
+{
+    memset(s->buf_, 0, sizeof(double) * (size_t)(STATE_ARRAYS * s->n_muscles));
+    s->time = 0.0;
+    s->mode = MSYN_INPUT_ACTIVATION;
+}
+
+void msyn_state_copy(msyn_state *dst, const msyn_state *src)
+{
+    memcpy(dst->buf_, src->buf_, sizeof(double) * (size_t)(STATE_ARRAYS * src->n_muscles));
+    dst->time = src->time;
+    dst->mode = src->mode;
+}
+
+void msyn_state_destroy(msyn_state *s)
+{
+    if (!s)
+        return;
+    free(s->buf_);
+    free(s);
+}
+
+static double clip01(double x) { return x > 0.0 ? (x < 1.0 ? x : 1.0) : 0.0; } // NaN -> 0
+
+void msyn_set_activations(msyn_state *s, const double *a)
+{
+    s->mode = MSYN_INPUT_ACTIVATION;
+    for (int i = 0; i < s->n_muscles; i++)
+        s->input[i] = s->activation[i] = s->neural[i] = clip01(a[i]);
+}
+
+void msyn_set_excitations(msyn_state *s, const double *u)
+{
+    s->mode = MSYN_INPUT_EXCITATION;
+    for (int i = 0; i < s->n_muscles; i++)
+        s->input[i] = clip01(u[i]);
+}
+
+int msyn_set_synergy_coeffs(const msyn_model *m, msyn_state *s, const double *c,
+                            msyn_input_mode mode)
+{
+    if (!m->W || !c)
+        return MSYN_EINVAL;
+    msyn_synergy_map(m->W, m->n_muscles, m->n_synergies, c, s->input);
+    if (mode == MSYN_INPUT_ACTIVATION)
+        msyn_set_activations(s, s->input);
+    else
+        s->mode = MSYN_INPUT_EXCITATION;
+    return 0;
+}
+
+int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
+{
+    int n = m->n_muscles;
+    for (int i = 0; i < n; i++) {
+        double sg = m->axis_sign[i];
+        double q = sg * dJointGetHingeAngle(m->joint[i]);
+        double qd = sg * dJointGetHingeAngleRate(m->joint[i]);
+        msyn_mt_output o = msyn_mt_evaluate(&m->params[i], s->activation[i], q, qd);
+        if (!isfinite(o.torque))
+            return MSYN_EDIVERGED;
+        s->q[i] = q;
+        s->qdot[i] = qd;
+        s->fiber_length[i] = o.fiber_length;
+        s->fiber_velocity[i] = o.fiber_velocity;
+        s->force[i] = o.force;
+        s->torque[i] = o.torque;
+    }
+    for (int i = 0; i < n; i++)
+        dJointAddHingeTorque(m->joint[i], m->axis_sign[i] * s->torque[i]);
+    if (s->mode == MSYN_INPUT_EXCITATION)
+        for (int i = 0; i < n; i++)
+            msyn_activation_step(&m->activation, s->input[i], dt, &s->neural[i], &s->activation[i]);
+    s->time += dt;
+    return 0;
+}

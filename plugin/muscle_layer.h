@@ -1,0 +1,110 @@
+// The muscle layer: Hill-type muscles bound to a host's ODE hinge joints.
+// A model (msyn_model) holds what is fixed after creation: parameters, joint
+// bindings, activation time constants, optionally a synergy matrix W. A state
+// (msyn_state) holds what changes: inputs, activations, time and the outputs of
+// the last msyn_apply. One model serves any number of states (rollouts).
+//
+// Each step, before dWorldStep:  msyn_set_*(...); msyn_apply(model, state, dt);
+// msyn_apply reads every hinge's angle and rate, computes each muscle's force
+// from its activation at that instant, adds F r to the hinge with
+// dJointAddHingeTorque, then advances activation dynamics over dt.
+#ifndef MSYN_MUSCLE_LAYER_H
+#define MSYN_MUSCLE_LAYER_H
+
+#include <ode/ode.h>
+#include <stddef.h>
+
+#include "activation.h"
+#include "errors.h"
+#include "musculotendon.h"
+
+#define MSYN_NAME_MAX 32
+
+/// One muscle: its host hinge, the sign of that hinge's axis, its parameters.
+typedef struct msyn_muscle_def {
+    const char *name;      ///< unique, 1..31 characters
+    dJointID joint;        ///< host hinge joint (borrowed, never destroyed)
+    int axis_sign;         ///< +1 if a positive hinge angle is positive (flexion) for this DOF, else -1
+    double f0;             ///< maximum isometric force (N), > 0
+    double l_opt;          ///< optimal fibre length (m), > 0
+    double l_tendon;       ///< tendon length (m), >= 0
+    double l_rest;         ///< fibre length at q_rest (m), 0.8 < l_rest/l_opt < 1.2
+    double moment_arm;     ///< r (m), non-zero; + flexes the DOF
+    double q_rest;         ///< rest angle (rad), in [-pi, pi]
+    double v_max;          ///< max shortening velocity (l_opt/s), > 0
+    msyn_curve_set curves; ///< curve family
+} msyn_muscle_def;
+
+/// Everything a model is built from.
+typedef struct msyn_model_def {
+    const msyn_muscle_def *muscles;
+    int n_muscles;
+    msyn_activation_params activation;
+    const double *synergies; ///< optional W, n_muscles x n_synergies row-major, entries >= 0
+    int n_synergies;
+} msyn_model_def;
+
+/// The fixed part; read it freely, change it only through msyn_model_create.
+typedef struct msyn_model {
+    int n_muscles, n_synergies;
+    char (*name)[MSYN_NAME_MAX];
+    dJointID *joint;
+    int *axis_sign;
+    msyn_mt_params *params;
+    msyn_activation_params activation;
+    double *W; ///< n_muscles x n_synergies, or NULL
+} msyn_model;
+
+/// How msyn_apply treats state->input.
+typedef enum msyn_input_mode {
+    MSYN_INPUT_ACTIVATION = 0, ///< inputs are activations, used as given
+    MSYN_INPUT_EXCITATION = 1  ///< inputs are excitations u, through eq. 11
+} msyn_input_mode;
+
+/// The changing part. Arrays have n_muscles entries.
+typedef struct msyn_state {
+    int n_muscles;
+    double time;           ///< seconds advanced by msyn_apply
+    msyn_input_mode mode;
+    double *input;          ///< activation or excitation per muscle, in [0, 1]
+    double *neural;         ///< e of eq. 11
+    double *activation;     ///< a used for the forces of the last apply
+    double *q, *qdot;       ///< DOF angle (rad) and rate seen by each muscle
+    double *fiber_length, *fiber_velocity, *force, *torque; ///< outputs of the last apply
+    double *buf_;           ///< one block behind every array
+} msyn_state;
+
+/// A muscle definition with the design's defaults (a mid-size elbow flexor).
+msyn_muscle_def msyn_default_muscle_def(void);
+/// A model definition with no muscles and default activation time constants.
+msyn_model_def msyn_default_model_def(void);
+
+/// Validate every field and build a model; NULL with a message in err on failure.
+msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_len);
+/// Free a model (the host's joints are untouched).
+void msyn_model_destroy(msyn_model *model);
+/// Index of the muscle with this name, or -1.
+int msyn_model_find_muscle(const msyn_model *model, const char *name);
+
+/// A state at rest (zero inputs and activations, time 0); NULL if out of memory.
+msyn_state *msyn_state_create(const msyn_model *model);
+/// Back to rest.
+void msyn_state_reset(msyn_state *state);
+/// Copy every field of src into dst (same muscle count).
+void msyn_state_copy(msyn_state *dst, const msyn_state *src);
+/// Free a state.
+void msyn_state_destroy(msyn_state *state);
+
+/// Set activations directly (clipped to [0, 1]); the state's activations follow them.
+void msyn_set_activations(msyn_state *state, const double *a);
+/// Set excitations (clipped to [0, 1]); activations follow through eq. 11.
+void msyn_set_excitations(msyn_state *state, const double *u);
+/// Inputs from synergy coefficients, A = W c (eq. 1), used as activations or excitations.
+int msyn_set_synergy_coeffs(const msyn_model *model, msyn_state *state, const double *c,
+                            msyn_input_mode mode);
+
+/// Compute forces from the hinges' angles and rates, add the torques, advance
+/// activation dynamics by dt. MSYN_EDIVERGED (nothing added) on a non-finite value.
+int msyn_apply(const msyn_model *model, msyn_state *state, double dt);
+
+#endif

@@ -1,0 +1,27 @@
+// World snapshot/restore: every listed body's position, quaternion, linear and
+// angular velocity, force/torque accumulators and enabled flag, ODE's random
+// seed, and a muscle state. Restoring and re-stepping reproduces a trajectory
+// bit for bit (ODE's dWorldStep keeps no other state between steps; keep
+// auto-disable off, whose counters ODE does not expose).
+#ifndef MSYN_SNAPSHOT_H
+#define MSYN_SNAPSHOT_H
+
+#include <ode/ode.h>
+
+#include "muscle_layer.h"
+
+typedef struct msyn_snapshot msyn_snapshot;
+
+/// A snapshot of n bodies and (if model is non-null) one muscle state; NULL if out of memory.
+msyn_snapshot *msyn_snapshot_create(const dBodyID *bodies, int n, const msyn_model *model);
+/// Record the bodies now, and state if non-null (re-applies them: see snapshot.c).
+void msyn_snapshot_save(msyn_snapshot *snap, const msyn_state *state);
+/// Put the bodies back as recorded, and state if non-null.
+void msyn_snapshot_restore(const msyn_snapshot *snap, msyn_state *state);
+/// Free a snapshot.
+void msyn_snapshot_destroy(msyn_snapshot *snap);
+
+/// Every body reachable from seed through joints (seed first), up to max; returns the count.
+int msyn_collect_bodies(dBodyID seed, dBodyID *out, int max);
+
+#endif
