@@ -13,6 +13,20 @@ typedef struct msyn_activation_params {
 /// The design's defaults: tau_ne = 1 ms, tau_act = tau_deact = 50 ms.
 msyn_activation_params msyn_default_activation_params(void);
 
+/// Decay factors of one step of length dt, shared by every muscle of a model.
+typedef struct msyn_activation_step_factors {
+    double p_ne, p_act, p_deact; ///< exp(-dt/tau) for each time constant
+    double dt;
+} msyn_activation_step_factors;
+
+/// The factors for step dt (three exp calls, once per step rather than per muscle).
+msyn_activation_step_factors msyn_activation_factors(const msyn_activation_params *p, double dt);
+
+/// msyn_activation_step with precomputed factors.
+void msyn_activation_step_with(const msyn_activation_params *p,
+                               const msyn_activation_step_factors *f, double u, double *e,
+                               double *a);
+
 /// Advance (e, a) by dt with u held constant over the step.
 /// Exact solution of the linear system for the time constant chosen by the
 /// sign of e(t + dt) - a(t) (an exponential integrator): unconditionally stable,

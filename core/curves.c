@@ -39,8 +39,8 @@ static double dg_fl_raw(double l)
 
 static double dg_fv_raw(double v)
 {
-    double x = dg_d2 * v + dg_d3;
-    return dg_d1 * log(x + sqrt(x * x + 1.0)) + dg_d4;
+    // d1 ln(x + sqrt(x^2 + 1)) + d4 with x = d2 v + d3, i.e. d1 asinh(x) + d4
+    return dg_d1 * asinh(dg_d2 * v + dg_d3) + dg_d4;
 }
 
 double msyn_curve_fl(msyn_curve_set set, double l)
@@ -56,9 +56,9 @@ double msyn_curve_fp(msyn_curve_set set, double l)
 {
     if (l <= 1.0)
         return 0.0;
-    double k = set == MSYN_CURVES_THELEN2003 ? th_kpe : 4.0;
-    double eps0 = set == MSYN_CURVES_THELEN2003 ? th_eps0 : 0.6;
-    return expm1(k * (l - 1.0) / eps0) / expm1(k);
+    if (set == MSYN_CURVES_THELEN2003) // expm1(5) = e^5 - 1
+        return expm1(th_kpe * (l - 1.0) / th_eps0) / 147.4131591025766;
+    return expm1(4.0 * (l - 1.0) / 0.6) / 53.598150033144236; // expm1(4)
 }
 
 double msyn_curve_fv(msyn_curve_set set, double v)
@@ -74,6 +74,46 @@ double msyn_curve_fv(msyn_curve_set set, double v)
     }
     double f = dg_fv_raw(v) / dg_fv_at_0;
     return f > 0.0 ? f : 0.0;
+}
+
+double msyn_curve_fl_slope(msyn_curve_set set, double l)
+{
+    if (set == MSYN_CURVES_THELEN2003)
+        return -2.0 * (l - 1.0) / th_gamma * msyn_curve_fl(set, l);
+    double d = 0.0;
+    for (int i = 0; i < 3; i++) {
+        double s = dg_b[i][2] + dg_b[i][3] * l, z = (l - dg_b[i][1]) / s;
+        double dz = (dg_b[i][2] + dg_b[i][3] * dg_b[i][1]) / (s * s);
+        d -= dg_b[i][0] * exp(-0.5 * z * z) * z * dz;
+    }
+    return d / dg_fl_at_1;
+}
+
+double msyn_curve_fp_slope(msyn_curve_set set, double l)
+{
+    if (l < 1.0)
+        return 0.0;
+    if (set == MSYN_CURVES_THELEN2003)
+        return th_kpe / th_eps0 * exp(th_kpe * (l - 1.0) / th_eps0) / 147.4131591025766;
+    return 4.0 / 0.6 * exp(4.0 * (l - 1.0) / 0.6) / 53.598150033144236;
+}
+
+double msyn_curve_fv_slope(msyn_curve_set set, double v)
+{
+    if (set == MSYN_CURVES_THELEN2003) {
+        if (v <= -1.0)
+            return 0.0;
+        if (v < 0.0) {
+            double den = 1.0 - v / th_af;
+            return (den + (1.0 + v) / th_af) / (den * den);
+        }
+        double k = (2.0 + 2.0 / th_af) / (th_flen - 1.0), den = 1.0 + v * k;
+        return k * (th_flen - 1.0) / (den * den);
+    }
+    if (msyn_curve_fv(set, v) <= 0.0)
+        return 0.0;
+    double x = dg_d2 * v + dg_d3;
+    return dg_d1 * dg_d2 / sqrt(x * x + 1.0) / dg_fv_at_0;
 }
 
 int msyn_curve_set_from_name(const char *name)

@@ -16,6 +16,12 @@ double msyn_curve_fl(msyn_curve_set set, double l);
 double msyn_curve_fp(msyn_curve_set set, double l);
 /// Force-velocity f_v(v); 1 at v = 0, about 0 at v = -1, non-negative.
 double msyn_curve_fv(msyn_curve_set set, double v);
+/// Derivative df_l/dl.
+double msyn_curve_fl_slope(msyn_curve_set set, double l);
+/// Derivative df_p/dl (from above at l = 1).
+double msyn_curve_fp_slope(msyn_curve_set set, double l);
+/// Derivative df_v/dv (one-sided from above at Thelen's kink at v = 0).
+double msyn_curve_fv_slope(msyn_curve_set set, double v);
 /// Curve set by name ("degroote2016" or "thelen2003"); -1 if unknown.
 int msyn_curve_set_from_name(const char *name);
 /// Name of a curve set, as accepted by msyn_curve_set_from_name.

@@ -19,6 +19,9 @@ double msyn_muscle_force(const msyn_mt_params *p, double a, double l_m, double d
 {
     double l = l_m / p->l_opt;
     double v = dl_m / (p->v_max * p->l_opt);
+    if (p->tables && p->curves == MSYN_CURVES_DEGROOTE2016)
+        return (msyn_lut_fp(p->tables, l) +
+                a * msyn_lut_fl(p->tables, l) * msyn_lut_fv(p->tables, v)) * p->f0;
     return (msyn_curve_fp(p->curves, l) +
             a * msyn_curve_fl(p->curves, l) * msyn_curve_fv(p->curves, v)) * p->f0;
 }

@@ -3,6 +3,7 @@
 #ifndef MSYN_MUSCULOTENDON_H
 #define MSYN_MUSCULOTENDON_H
 
+#include "curve_table.h"
 #include "curves.h"
 
 /// Parameters of one musculotendon unit (SI units, angles in radians).
@@ -15,6 +16,7 @@ typedef struct msyn_mt_params {
     double q_rest;     ///< rest angle q_r (rad)
     double v_max;      ///< maximum shortening velocity, in l_opt per second
     msyn_curve_set curves;
+    const msyn_curve_tables *tables; ///< tabulated De Groote curves, or NULL for the exact forms
 } msyn_mt_params;
 
 /// Kinematic and kinetic outputs of one unit at one instant.

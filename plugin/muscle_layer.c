@@ -7,6 +7,12 @@
 
 enum { STATE_ARRAYS = 9 };
 
+// n_muscles doubles for each of the STATE_ARRAYS arrays, then three per joint.
+static size_t state_doubles(const msyn_state *s)
+{
+    return (size_t)(STATE_ARRAYS * s->n_muscles + 3 * s->n_joints);
+}
+
 msyn_muscle_def msyn_default_muscle_def(void)
 {
     // Biceps long head of the design's table (MoBL-ARMS 4.1); joint must be set.
@@ -106,7 +112,10 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
     m->axis_sign = calloc((size_t)n, sizeof *m->axis_sign);
     m->params = calloc((size_t)n, sizeof *m->params);
     m->W = k ? malloc(sizeof(double) * (size_t)(n * k)) : NULL;
-    if (!m->name || !m->joint || !m->axis_sign || !m->params || (k && !m->W)) {
+    m->joints = calloc((size_t)n, sizeof *m->joints);
+    m->muscle_joint = calloc((size_t)n, sizeof *m->muscle_joint);
+    if (!m->name || !m->joint || !m->axis_sign || !m->params || (k && !m->W) || !m->joints ||
+        !m->muscle_joint || msyn_curve_tables_build(&m->tables)) {
         msyn_model_destroy(m);
         msyn_fail(err, err_len, MSYN_ENOMEM, "model: out of memory");
         return NULL;
@@ -119,7 +128,15 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
         m->axis_sign[i] = d->axis_sign;
         m->params[i] = (msyn_mt_params){.f0 = d->f0, .l_opt = d->l_opt, .l_tendon = d->l_tendon,
                                         .l_rest = d->l_rest, .moment_arm = d->moment_arm,
-                                        .q_rest = d->q_rest, .v_max = d->v_max, .curves = d->curves};
+                                        .q_rest = d->q_rest, .v_max = d->v_max, .curves = d->curves,
+                                        .tables = &m->tables};
+        // several muscles per hinge: read each hinge once per step, add one torque
+        int j = 0;
+        while (j < m->n_joints && m->joints[j] != d->joint)
+            j++;
+        if (j == m->n_joints)
+            m->joints[m->n_joints++] = d->joint;
+        m->muscle_joint[i] = j;
     }
     if (k)
         memcpy(m->W, def->synergies, sizeof(double) * (size_t)(n * k));
@@ -135,6 +152,9 @@ void msyn_model_destroy(msyn_model *m)
     free(m->axis_sign);
     free(m->params);
     free(m->W);
+    free(m->joints);
+    free(m->muscle_joint);
+    msyn_curve_tables_free(&m->tables);
     free(m);
 }
 
@@ -153,7 +173,8 @@ msyn_state *msyn_state_create(const msyn_model *model)
         return NULL;
     int n = model->n_muscles;
     s->n_muscles = n;
-    s->buf_ = calloc((size_t)(STATE_ARRAYS * n), sizeof(double));
+    s->n_joints = model->n_joints;
+    s->buf_ = calloc(state_doubles(s), sizeof(double));
     if (!s->buf_) {
         free(s);
         return NULL;
@@ -162,21 +183,26 @@ msyn_state *msyn_state_create(const msyn_model *model)
                                   &s->fiber_length, &s->fiber_velocity, &s->force, &s->torque};
     for (int i = 0; i < STATE_ARRAYS; i++)
         *arr[i] = s->buf_ + i * n;
+    s->joint_angle = s->buf_ + STATE_ARRAYS * n;
+    s->joint_rate = s->joint_angle + s->n_joints;
+    s->joint_torque = s->joint_rate + s->n_joints;
     return s;
 }
 
 void msyn_state_reset(msyn_state *s)
 {
-    memset(s->buf_, 0, sizeof(double) * (size_t)(STATE_ARRAYS * s->n_muscles));
+    memset(s->buf_, 0, sizeof(double) * state_doubles(s));
     s->time = 0.0;
     s->mode = MSYN_INPUT_ACTIVATION;
+    s->factors.dt = 0.0;
 }
 
 void msyn_state_copy(msyn_state *dst, const msyn_state *src)
 {
-    memcpy(dst->buf_, src->buf_, sizeof(double) * (size_t)(STATE_ARRAYS * src->n_muscles));
+    memcpy(dst->buf_, src->buf_, sizeof(double) * state_doubles(src));
     dst->time = src->time;
     dst->mode = src->mode;
+    dst->factors = src->factors;
 }
 
 void msyn_state_destroy(msyn_state *s)
@@ -218,11 +244,16 @@ int msyn_set_synergy_coeffs(const msyn_model *m, msyn_state *s, const double *c,
 
 int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
 {
-    int n = m->n_muscles;
+    int n = m->n_muscles, nj = m->n_joints;
+    for (int j = 0; j < nj; j++) {
+        s->joint_angle[j] = dJointGetHingeAngle(m->joints[j]);
+        s->joint_rate[j] = dJointGetHingeAngleRate(m->joints[j]);
+        s->joint_torque[j] = 0.0;
+    }
     for (int i = 0; i < n; i++) {
+        int j = m->muscle_joint[i];
         double sg = m->axis_sign[i];
-        double q = sg * dJointGetHingeAngle(m->joint[i]);
-        double qd = sg * dJointGetHingeAngleRate(m->joint[i]);
+        double q = sg * s->joint_angle[j], qd = sg * s->joint_rate[j];
         msyn_mt_output o = msyn_mt_evaluate(&m->params[i], s->activation[i], q, qd);
         if (!isfinite(o.torque))
             return MSYN_EDIVERGED;
@@ -232,12 +263,17 @@ int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
         s->fiber_velocity[i] = o.fiber_velocity;
         s->force[i] = o.force;
         s->torque[i] = o.torque;
+        s->joint_torque[j] += sg * o.torque;
     }
-    for (int i = 0; i < n; i++)
-        dJointAddHingeTorque(m->joint[i], m->axis_sign[i] * s->torque[i]);
-    if (s->mode == MSYN_INPUT_EXCITATION)
+    for (int j = 0; j < nj; j++)
+        dJointAddHingeTorque(m->joints[j], s->joint_torque[j]);
+    if (s->mode == MSYN_INPUT_EXCITATION) {
+        if (s->factors.dt != dt) // a fixed step costs its exp() calls once
+            s->factors = msyn_activation_factors(&m->activation, dt);
         for (int i = 0; i < n; i++)
-            msyn_activation_step(&m->activation, s->input[i], dt, &s->neural[i], &s->activation[i]);
+            msyn_activation_step_with(&m->activation, &s->factors, s->input[i], &s->neural[i],
+                                      &s->activation[i]);
+    }
     s->time += dt;
     return 0;
 }

@@ -53,6 +53,10 @@ typedef struct msyn_model {
     msyn_mt_params *params;
     msyn_activation_params activation;
     double *W; ///< n_muscles x n_synergies, or NULL
+    int n_joints;            ///< distinct hinges driven
+    dJointID *joints;        ///< the distinct hinges, in order of first use
+    int *muscle_joint;       ///< index into joints for each muscle
+    msyn_curve_tables tables; ///< tabulated curves every params[i].tables points to
 } msyn_model;
 
 /// How msyn_apply treats state->input.
@@ -71,6 +75,10 @@ typedef struct msyn_state {
     double *activation;     ///< a used for the forces of the last apply
     double *q, *qdot;       ///< DOF angle (rad) and rate seen by each muscle
     double *fiber_length, *fiber_velocity, *force, *torque; ///< outputs of the last apply
+    int n_joints;           ///< distinct hinges (as in the model)
+    double *joint_angle, *joint_rate; ///< each distinct hinge's raw angle and rate
+    double *joint_torque;   ///< net muscle torque added to each distinct hinge
+    msyn_activation_step_factors factors; ///< eq. 11 decay factors for the last dt
     double *buf_;           ///< one block behind every array
 } msyn_state;
 

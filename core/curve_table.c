@@ -1,0 +1,83 @@
+#include "curve_table.h"
+#include "curves.h"
+#include "errors.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+enum { KNOTS_PER_UNIT = 1024 };
+
+static int build(msyn_curve_lut *t, double lo, double hi, double (*f)(double),
+                 double (*df)(double))
+{
+    double h = 1.0 / KNOTS_PER_UNIT;
+    t->n = (int)lround((hi - lo) * KNOTS_PER_UNIT) + 1;
+    t->lo = lo;
+    t->hi = lo + (t->n - 1) * h;
+    t->inv_h = KNOTS_PER_UNIT;
+    t->y = malloc(sizeof(double) * (size_t)t->n);
+    t->dy = malloc(sizeof(double) * (size_t)t->n);
+    if (!t->y || !t->dy)
+        return MSYN_ENOMEM;
+    for (int i = 0; i < t->n; i++) {
+        double x = lo + i * h; // exact: h is a power of two
+        t->y[i] = f(x);
+        t->dy[i] = df(x) * h;
+    }
+    return 0;
+}
+
+static double fl_exact(double l) { return msyn_curve_fl(MSYN_CURVES_DEGROOTE2016, l); }
+static double fv_exact(double v) { return msyn_curve_fv(MSYN_CURVES_DEGROOTE2016, v); }
+static double fp_exact(double l) { return msyn_curve_fp(MSYN_CURVES_DEGROOTE2016, l); }
+static double fp_slope(double l) { return msyn_curve_fp_slope(MSYN_CURVES_DEGROOTE2016, l); }
+static double fl_slope(double l) { return msyn_curve_fl_slope(MSYN_CURVES_DEGROOTE2016, l); }
+static double fv_slope(double v) { return msyn_curve_fv_slope(MSYN_CURVES_DEGROOTE2016, v); }
+
+int msyn_curve_tables_build(msyn_curve_tables *t)
+{
+    t->fl.y = t->fl.dy = t->fp.y = t->fp.dy = t->fv.y = t->fv.dy = NULL;
+    // f_l over the fibre lengths a joint's range reaches; f_v over +-1.5 v_max,
+    // inside the range where the raw f_v stays positive (it crosses 0 near v = -1.07).
+    if (build(&t->fl, 0.25, 2.25, fl_exact, fl_slope) ||
+        build(&t->fp, 1.0, 2.25, fp_exact, fp_slope) ||
+        build(&t->fv, -1.0, 1.5, fv_exact, fv_slope)) {
+        msyn_curve_tables_free(t);
+        return MSYN_ENOMEM;
+    }
+    return 0;
+}
+
+void msyn_curve_tables_free(msyn_curve_tables *t)
+{
+    free(t->fl.y), free(t->fl.dy), free(t->fv.y), free(t->fv.dy);
+    t->fl.y = t->fl.dy = t->fp.y = t->fp.dy = t->fv.y = t->fv.dy = NULL;
+}
+
+static inline double hermite(const msyn_curve_lut *t, double x)
+{
+    double u = (x - t->lo) * t->inv_h;
+    int i = (int)u;
+    if (i >= t->n - 1)
+        i = t->n - 2;
+    double s = u - i, s2 = s * s, r = 1.0 - s;
+    return (1.0 + 2.0 * s) * r * r * t->y[i] + s * r * r * t->dy[i] +
+           s2 * (3.0 - 2.0 * s) * t->y[i + 1] - s2 * r * t->dy[i + 1];
+}
+
+double msyn_lut_fl(const msyn_curve_tables *t, double l)
+{
+    return l >= t->fl.lo && l <= t->fl.hi ? hermite(&t->fl, l) : fl_exact(l);
+}
+
+double msyn_lut_fp(const msyn_curve_tables *t, double l)
+{
+    if (l <= 1.0)
+        return 0.0;
+    return l <= t->fp.hi ? hermite(&t->fp, l) : fp_exact(l);
+}
+
+double msyn_lut_fv(const msyn_curve_tables *t, double v)
+{
+    return v >= t->fv.lo && v <= t->fv.hi ? hermite(&t->fv, v) : fv_exact(v);
+}
