@@ -15,6 +15,7 @@ PKGS     := libode-dev libnlopt-dev libccd-dev libcmocka-dev pkg-config \
 PC_LIBS  := ode nlopt ccd cmocka lapacke openblas json-c cairo plplot
 
 PREFIX   ?= /usr/local
+VERSION  := 0.1.0
 BUILD    := build
 ifeq ($(SANITIZE),1)
 BUILD    := build/san
@@ -41,6 +42,7 @@ TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH    := $(BUILD)/bench/bench
 
 .PHONY: all deps test demo bench install clean data
+.SECONDARY: # keep test objects between runs
 all: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
 
 # --- Debian packages ------------------------------------------------------
@@ -93,11 +95,12 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
+# The game-programmer example, built and run with the tests so it stays true.
 $(BUILD)/embed: demos/embed/embed.c $(BUILD)/libmsyn.a | $(BUILD)/flags.mk
 	$(CC) $(CFLAGS) $(PKG_CFLAGS) -o $@ $< $(BUILD)/libmsyn.a $(LDFLAGS) $(PKG_LIBS)
 
-test: $(TESTS) $(BUILD)/msyn $(wildcard demos/embed/embed.c:demos/embed/%.c=$(BUILD)/%)
-	@MSYN=$(BUILD)/msyn sh tests/run.sh $(TESTS) $(wildcard demos/embed/embed.c:demos/embed/%.c=$(BUILD)/%)
+test: $(TESTS) $(BUILD)/msyn $(BUILD)/embed
+	@MSYN=$(BUILD)/msyn sh tests/run.sh $(TESTS) $(BUILD)/embed
 
 # --- demo, bench, data ----------------------------------------------------
 demo: $(BUILD)/msyn
@@ -117,7 +120,11 @@ install: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
 	install -m 644 $(BUILD)/libmsyn.a $(DESTDIR)$(PREFIX)/lib/
 	install -m 755 $(BUILD)/libmsyn.so $(DESTDIR)$(PREFIX)/lib/
 	install -m 755 $(BUILD)/msyn $(DESTDIR)$(PREFIX)/bin/
-	sed -e 's|@PREFIX@|$(PREFIX)|' models/msyn.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/msyn.pc
+	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include/msyn' '' \
+	  'Name: msyn' 'Description: Muscle-synergy control of ODE rigid-body characters' 'Version: $(VERSION)' \
+	  'Requires: ode nlopt' 'Requires.private: lapacke openblas json-c' \
+	  'Libs: -L$${libdir} -lmsyn -lm' 'Cflags: -I$${includedir}' \
+	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/msyn.pc
 
 clean:
 	rm -rf build out

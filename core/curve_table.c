@@ -50,8 +50,12 @@ int msyn_curve_tables_build(msyn_curve_tables *t)
 
 void msyn_curve_tables_free(msyn_curve_tables *t)
 {
-    free(t->fl.y), free(t->fl.dy), free(t->fv.y), free(t->fv.dy);
-    t->fl.y = t->fl.dy = t->fp.y = t->fp.dy = t->fv.y = t->fv.dy = NULL;
+    msyn_curve_lut *all[3] = {&t->fl, &t->fp, &t->fv};
+    for (int i = 0; i < 3; i++) {
+        free(all[i]->y);
+        free(all[i]->dy);
+        all[i]->y = all[i]->dy = NULL;
+    }
 }
 
 static inline double hermite(const msyn_curve_lut *t, double x)
