@@ -113,9 +113,10 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
     t->n_cols = ncell - off;
     t->names = calloc((size_t)t->n_cols, sizeof(char *));
     t->data = malloc(sizeof(double) * cap * (size_t)t->n_cols);
+    t->row_line = malloc(sizeof(int) * cap);
     if (with_labels)
         t->row_label = malloc(sizeof(char *) * cap);
-    if (!cells || !t->names || !t->data || (with_labels && !t->row_label)) {
+    if (!cells || !t->names || !t->data || !t->row_line || (with_labels && !t->row_label)) {
         rc = msyn_fail(err, n, MSYN_ENOMEM, "%s: out of memory", path);
         goto done;
     }
@@ -156,7 +157,10 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
             char **nl = with_labels ? realloc(t->row_label, sizeof(char *) * cap) : NULL;
             if (nl)
                 t->row_label = nl;
-            if (!nd || (with_labels && !nl)) {
+            int *nr = realloc(t->row_line, sizeof(int) * cap);
+            if (nr)
+                t->row_line = nr;
+            if (!nd || !nr || (with_labels && !nl)) {
                 rc = msyn_fail(err, n, MSYN_ENOMEM, "%s: out of memory", path);
                 goto done;
             }
@@ -165,6 +169,7 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
         if (with_labels)
             t->row_label[t->n_rows] = dup(cells[0]);
         double *row = t->data + (size_t)t->n_rows * (size_t)t->n_cols;
+        t->row_line[t->n_rows] = lineno;
         t->n_rows++;
         for (int c = 0; c < t->n_cols; c++) {
             const char *s = cells[c + off];
@@ -205,10 +210,15 @@ int msyn_table_check_time(const msyn_table *t, const char *path, int min_rows, c
     for (int r = 1; r < t->n_rows; r++)
         if (!(t->data[(size_t)r * (size_t)t->n_cols] > t->data[(size_t)(r - 1) * (size_t)t->n_cols]))
             return msyn_fail(err, n, MSYN_EPARSE,
-                             "%s: data row %d (time_s): time %g does not increase (previous %g)", path,
-                             r + 1, t->data[(size_t)r * (size_t)t->n_cols],
+                             "%s:%d:1 (time_s): time %g does not increase (previous %g)", path,
+                             msyn_table_line(t, r), t->data[(size_t)r * (size_t)t->n_cols],
                              t->data[(size_t)(r - 1) * (size_t)t->n_cols]);
     return 0;
+}
+
+int msyn_table_line(const msyn_table *t, int row)
+{
+    return t->row_line ? t->row_line[row] : row + 2;
 }
 
 int msyn_table_column(const msyn_table *t, const char *name)
@@ -279,5 +289,6 @@ void msyn_table_free(msyn_table *t)
     free(t->row_label);
     free(t->label_header);
     free(t->data);
+    free(t->row_line);
     memset(t, 0, sizeof *t);
 }

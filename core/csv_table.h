@@ -14,6 +14,7 @@ typedef struct msyn_table {
     char *label_header;  ///< header of the label column, or NULL
     char **row_label;    ///< n_rows labels, or NULL
     double *data;        ///< data[r * n_cols + c]
+    int *row_line;       ///< file line of each row (read tables only), or NULL
 } msyn_table;
 
 /// Read path; with_labels: first column is text. 0 or MSYN_EIO/MSYN_EPARSE with
@@ -22,6 +23,8 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
 /// Check that column 0 is named time_s, strictly increasing, with at least min_rows rows.
 int msyn_table_check_time(const msyn_table *t, const char *path, int min_rows, char *err,
                           size_t err_len);
+/// File line of data row `row` (row + 2 for tables not read from a file).
+int msyn_table_line(const msyn_table *t, int row);
 /// Index of the column with this name, or -1.
 int msyn_table_column(const msyn_table *t, const char *name);
 /// A zeroed table of the given shape with copies of the names (labels: NULL for none).

@@ -38,6 +38,7 @@ static void round_trip(void **s)
     assert_int_equal(msyn_table_check_time(&t, p, 2, err, sizeof err), 0);
     assert_int_equal(msyn_table_column(&t, "q_deg"), 1);
     assert_int_equal(msyn_table_column(&t, "x"), -1);
+    assert_int_equal(msyn_table_line(&t, 2), 5); // the blank line 4 is skipped
     char out[256];
     snprintf(out, sizeof out, "%s/b.csv", dir);
     assert_int_equal(msyn_table_write(out, &t, 17, err, sizeof err), 0);
@@ -79,7 +80,7 @@ static void malformed(void **s)
         {"time_s,,b\n0,1,2\n", "a.csv:1:2: empty column name", 0},
         {"time_s,a\n", "a.csv:2: no data rows", 0},
         {"t,a\n0,1\n1,2\n", "a.csv:1:1: first column must be 'time_s'", 1},
-        {"time_s,a\n0,1\n0,2\n", "data row 2 (time_s): time 0 does not increase", 1},
+        {"time_s,a\n0,1\n\n0,2\n", "a.csv:4:1 (time_s): time 0 does not increase", 1},
         {"time_s,a\n0,1\n", "a.csv: 1 samples, at least 2 needed", 1},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
