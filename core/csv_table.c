@@ -145,8 +145,10 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
             continue;
         int k = count_cells(line);
         if (k != ncell) {
-            rc = msyn_fail(err, n, MSYN_EPARSE, "%s:%d: %d fields, the header has %d", path, lineno,
-                           k, ncell);
+            // Name the column where the row goes wrong: the first extra or missing field.
+            rc = msyn_fail(err, n, MSYN_EPARSE, "%s:%d: %d fields, the header has %d (column %d is %s)",
+                           path, lineno, k, ncell, (k < ncell ? k : ncell) + 1,
+                           k < ncell ? "missing" : "extra");
             goto done;
         }
         if ((size_t)t->n_rows == cap) {
@@ -213,6 +215,20 @@ int msyn_table_check_time(const msyn_table *t, const char *path, int min_rows, c
                              "%s:%d:1 (time_s): time %g does not increase (previous %g)", path,
                              msyn_table_line(t, r), t->data[(size_t)r * (size_t)t->n_cols],
                              t->data[(size_t)(r - 1) * (size_t)t->n_cols]);
+    return 0;
+}
+
+int msyn_table_check_min(const msyn_table *t, const char *path, int first_col, double min,
+                         char *err, size_t n)
+{
+    int off = t->row_label ? 2 : 1; // file columns count from 1, after any label column
+    for (int r = 0; r < t->n_rows; r++)
+        for (int c = first_col; c < t->n_cols; c++) {
+            double v = t->data[(size_t)r * (size_t)t->n_cols + (size_t)c];
+            if (v < min)
+                return msyn_fail(err, n, MSYN_EPARSE, "%s:%d:%d (%s): %g is below %g", path,
+                                 msyn_table_line(t, r), c + off, t->names[c], v, min);
+        }
     return 0;
 }
 

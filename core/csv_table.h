@@ -23,6 +23,9 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
 /// Check that column 0 is named time_s, strictly increasing, with at least min_rows rows.
 int msyn_table_check_time(const msyn_table *t, const char *path, int min_rows, char *err,
                           size_t err_len);
+/// Check every value of columns first_col.. is >= min; else "FILE:LINE:COL (name): ..." and MSYN_EPARSE.
+int msyn_table_check_min(const msyn_table *t, const char *path, int first_col, double min,
+                         char *err, size_t err_len);
 /// File line of data row `row` (row + 2 for tables not read from a file).
 int msyn_table_line(const msyn_table *t, int row);
 /// Index of the column with this name, or -1.

@@ -277,7 +277,7 @@ int msyn_emg_normalise(double *x, int n, double mvc, double *scale)
     return 0;
 }
 
-int msyn_resample_count(int n, double fs_in, double fs_out)
+int msyn_emg_resample_count(int n, double fs_in, double fs_out)
 {
     if (n < 1 || !(fs_in > 0) || !(fs_out > 0))
         return 0;
@@ -285,9 +285,9 @@ int msyn_resample_count(int n, double fs_in, double fs_out)
     return (int)floor((n - 1) * (fs_out / fs_in) + 1e-9) + 1;
 }
 
-int msyn_resample(const double *x, int n, double fs_in, double fs_out, double *y)
+int msyn_emg_resample(const double *x, int n, double fs_in, double fs_out, double *y)
 {
-    int m = msyn_resample_count(n, fs_in, fs_out);
+    int m = msyn_emg_resample_count(n, fs_in, fs_out);
     if (m < 1)
         return MSYN_EINVAL;
     for (int j = 0; j < m; j++) {

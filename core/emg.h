@@ -49,9 +49,9 @@ void msyn_rectify(double *x, int n);
 /// Divide x by mvc, or by max(x) when mvc <= 0; *scale gets the divisor. MSYN_EINVAL if it is not > 0.
 int msyn_emg_normalise(double *x, int n, double mvc, double *scale);
 /// Samples at rate fs_out covering a record of n samples at fs_in (first sample kept).
-int msyn_resample_count(int n, double fs_in, double fs_out);
-/// Linear interpolation of x (n at fs_in) onto msyn_resample_count(...) samples at fs_out.
-int msyn_resample(const double *x, int n, double fs_in, double fs_out, double *y);
+int msyn_emg_resample_count(int n, double fs_in, double fs_out);
+/// Linear interpolation of x (n at fs_in) onto msyn_emg_resample_count(...) samples at fs_out.
+int msyn_emg_resample(const double *x, int n, double fs_in, double fs_out, double *y);
 /// Concatenate trials (each m x n_t, row-major, channels as rows) into out (m x sum n_t).
 void msyn_emg_concat(const double *const *trials, const int *n_t, int n_trials, int m, double *out);
 

@@ -184,13 +184,13 @@ static void normalise_resample_concat(void **s)
     static double r[N], o[N];
     for (int i = 0; i < N; i++)
         r[i] = 3.0 + 2.0 * i / 2000.0; // linear: interpolation is exact
-    assert_int_equal(msyn_resample_count(N, 2000, 100), 101);
-    assert_int_equal(msyn_resample(r, N, 2000, 100, o), 0);
+    assert_int_equal(msyn_emg_resample_count(N, 2000, 100), 101);
+    assert_int_equal(msyn_emg_resample(r, N, 2000, 100, o), 0);
     for (int j = 0; j < 101; j++)
         assert_true(fabs(o[j] - (3.0 + 2.0 * j / 100.0)) < 1e-12);
     // upsampling 1000 -> 1500 Hz
-    assert_int_equal(msyn_resample_count(3, 1000, 1500), 4);
-    assert_int_equal(msyn_resample(r, 3, 1000, 1500, o), 0);
+    assert_int_equal(msyn_emg_resample_count(3, 1000, 1500), 4);
+    assert_int_equal(msyn_emg_resample(r, 3, 1000, 1500, o), 0);
     assert_true(fabs(o[3] - r[2]) < 1e-12 && fabs(o[1] - (r[0] + (r[1] - r[0]) * 2.0 / 3.0)) < 1e-12);
 
     // two trials of 2 channels, 3 and 2 samples
