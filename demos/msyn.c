@@ -10,6 +10,7 @@ static const struct {
     const char *summary;
 } commands[] = {
     {"demo", msyn_cmd_demo, "the main job on the bundled data: table + figures"},
+    {"extract", msyn_cmd_extract, "EMG chain + NMF -> W, C, VAF, figures"},
 };
 
 static void usage(FILE *fp)
