@@ -1,4 +1,37 @@
 #include "musculotendon.h"
+#include "errors.h"
+
+#include <math.h>
+
+static int positive(double x) { return isfinite(x) && x > 0.0; }
+
+int msyn_mt_params_check(const msyn_mt_params *p, const char *nm, char *err, size_t n)
+{
+    if (!positive(p->f0))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: f0 = %g must be finite and > 0", nm, p->f0);
+    if (!positive(p->l_opt))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: l_opt = %g must be finite and > 0", nm,
+                         p->l_opt);
+    if (!isfinite(p->l_tendon) || p->l_tendon < 0.0)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: l_tendon = %g must be finite and >= 0",
+                         nm, p->l_tendon);
+    double ratio = p->l_rest / p->l_opt;
+    if (!(ratio > 0.8 && ratio < 1.2))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: l_rest/l_opt = %g is outside (0.8, 1.2) (eq. 12)", nm, ratio);
+    if (!isfinite(p->moment_arm) || p->moment_arm == 0.0)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: moment_arm = %g must be finite and non-zero", nm, p->moment_arm);
+    if (!isfinite(p->q_rest) || fabs(p->q_rest) > M_PI)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: q_rest = %g rad is outside [-pi, pi]", nm,
+                         p->q_rest);
+    if (!positive(p->v_max))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: v_max = %g must be finite and > 0", nm,
+                         p->v_max);
+    if (p->curves != MSYN_CURVES_DEGROOTE2016 && p->curves != MSYN_CURVES_THELEN2003)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: unknown curve set %d", nm, (int)p->curves);
+    return 0;
+}
 
 double msyn_mt_length(const msyn_mt_params *p, double q)
 {

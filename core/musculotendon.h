@@ -3,6 +3,8 @@
 #ifndef MSYN_MUSCULOTENDON_H
 #define MSYN_MUSCULOTENDON_H
 
+#include <stddef.h>
+
 #include "curve_table.h"
 #include "curves.h"
 
@@ -26,6 +28,10 @@ typedef struct msyn_mt_output {
     double force;          ///< F_m (N), eq. 9
     double torque;         ///< F_m r (N m), eq. 8
 } msyn_mt_output;
+
+/// Check every field (bounds of eq. 12 for l_rest/l_opt); 0 or MSYN_EINVAL with
+/// "muscle NAME: FIELD = VALUE ..." in err.
+int msyn_mt_params_check(const msyn_mt_params *p, const char *name, char *err, size_t err_len);
 
 /// Musculotendon length l_mt = l_mtr - r (q - q_r), l_mtr = l_mr + l_t (eqs. 3-5).
 double msyn_mt_length(const msyn_mt_params *p, double q);

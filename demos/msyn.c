@@ -11,6 +11,7 @@ static const struct {
 } commands[] = {
     {"demo", msyn_cmd_demo, "the main job on the bundled data: table + figures"},
     {"extract", msyn_cmd_extract, "EMG chain + NMF -> W, C, VAF, figures"},
+    {"simulate", msyn_cmd_simulate, "forward simulation from activations, excitations or synergies"},
 };
 
 static void usage(FILE *fp)

@@ -42,3 +42,13 @@ void msyn_arm_muscle_defaults(msyn_muscle_def defs[MSYN_ARM_MUSCLES],
         defs[i] = d;
     }
 }
+
+void msyn_arm_param_defaults(msyn_param_set *ps)
+{
+    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
+    msyn_arm_muscle_defaults(defs, NULL);
+    ps->n_muscles = 0;
+    ps->activation = msyn_default_activation_params();
+    for (int i = 0; i < MSYN_ARM_MUSCLES; i++)
+        msyn_param_set_add(ps, &defs[i], msyn_arm_dof_names[msyn_arm_muscle_dof[i]]);
+}

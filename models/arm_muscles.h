@@ -4,6 +4,7 @@
 #define MSYN_ARM_MUSCLES_H
 
 #include "muscle_layer.h"
+#include "param_file.h"
 
 enum { MSYN_ARM_MUSCLES = 6, MSYN_ARM_DOFS = 3 };
 
@@ -20,5 +21,9 @@ extern const char *const msyn_arm_muscle_anatomy[MSYN_ARM_MUSCLES];
 /// hinge's positive angle being flexion (axis_sign +1).
 void msyn_arm_muscle_defaults(msyn_muscle_def defs[MSYN_ARM_MUSCLES],
                               const dJointID joints[MSYN_ARM_DOFS]);
+
+/// The default parameter set: m1..m6 on the joints named msyn_arm_dof_names,
+/// default activation time constants (what `--params` falls back to).
+void msyn_arm_param_defaults(msyn_param_set *ps);
 
 #endif

@@ -31,6 +31,13 @@ msyn_model_def msyn_default_model_def(void)
 
 static int positive(double x) { return isfinite(x) && x > 0.0; }
 
+msyn_mt_params msyn_muscle_def_params(const msyn_muscle_def *d)
+{
+    return (msyn_mt_params){.f0 = d->f0, .l_opt = d->l_opt, .l_tendon = d->l_tendon,
+                            .l_rest = d->l_rest, .moment_arm = d->moment_arm, .q_rest = d->q_rest,
+                            .v_max = d->v_max, .curves = d->curves, .tables = NULL};
+}
+
 static int check_muscle(const msyn_muscle_def *m, int i, char *err, size_t n)
 {
     const char *nm = m->name ? m->name : "?";
@@ -45,30 +52,8 @@ static int check_muscle(const msyn_muscle_def *m, int i, char *err, size_t n)
     if (m->axis_sign != 1 && m->axis_sign != -1)
         return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: axis_sign %d is not +1 or -1", nm,
                          m->axis_sign);
-    if (!positive(m->f0))
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: f0 = %g must be finite and > 0", nm, m->f0);
-    if (!positive(m->l_opt))
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: l_opt = %g must be finite and > 0", nm,
-                         m->l_opt);
-    if (!isfinite(m->l_tendon) || m->l_tendon < 0.0)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: l_tendon = %g must be finite and >= 0",
-                         nm, m->l_tendon);
-    double ratio = m->l_rest / m->l_opt;
-    if (!(ratio > 0.8 && ratio < 1.2))
-        return msyn_fail(err, n, MSYN_EINVAL,
-                         "muscle %s: l_rest/l_opt = %g is outside (0.8, 1.2) (eq. 12)", nm, ratio);
-    if (!isfinite(m->moment_arm) || m->moment_arm == 0.0)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: moment_arm = %g must be finite and non-zero",
-                         nm, m->moment_arm);
-    if (!isfinite(m->q_rest) || fabs(m->q_rest) > M_PI)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: q_rest = %g rad is outside [-pi, pi]", nm,
-                         m->q_rest);
-    if (!positive(m->v_max))
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: v_max = %g must be finite and > 0", nm,
-                         m->v_max);
-    if (m->curves != MSYN_CURVES_DEGROOTE2016 && m->curves != MSYN_CURVES_THELEN2003)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: unknown curve set %d", nm, (int)m->curves);
-    return 0;
+    msyn_mt_params p = msyn_muscle_def_params(m);
+    return msyn_mt_params_check(&p, nm, err, n);
 }
 
 static int check_def(const msyn_model_def *d, char *err, size_t n)
@@ -126,10 +111,8 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
         strcpy(m->name[i], d->name);
         m->joint[i] = d->joint;
         m->axis_sign[i] = d->axis_sign;
-        m->params[i] = (msyn_mt_params){.f0 = d->f0, .l_opt = d->l_opt, .l_tendon = d->l_tendon,
-                                        .l_rest = d->l_rest, .moment_arm = d->moment_arm,
-                                        .q_rest = d->q_rest, .v_max = d->v_max, .curves = d->curves,
-                                        .tables = &m->tables};
+        m->params[i] = msyn_muscle_def_params(d);
+        m->params[i].tables = &m->tables;
         // several muscles per hinge: read each hinge once per step, add one torque
         int j = 0;
         while (j < m->n_joints && m->joints[j] != d->joint)

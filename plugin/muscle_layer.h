@@ -84,6 +84,8 @@ typedef struct msyn_state {
 
 /// A muscle definition with the design's defaults (a mid-size elbow flexor).
 msyn_muscle_def msyn_default_muscle_def(void);
+/// The musculotendon parameters of a definition (exact curves, no tables).
+msyn_mt_params msyn_muscle_def_params(const msyn_muscle_def *def);
 /// A model definition with no muscles and default activation time constants.
 msyn_model_def msyn_default_model_def(void);
 

@@ -1,0 +1,281 @@
+#include "param_file.h"
+#include "atomic_write.h"
+
+#include <errno.h>
+#include <json.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int msyn_param_set_add(msyn_param_set *ps, const msyn_muscle_def *def, const char *joint_name)
+{
+    if (ps->n_muscles >= MSYN_PARAMS_MAX_MUSCLES || !def->name ||
+        strlen(def->name) >= MSYN_NAME_MAX || strlen(joint_name) >= MSYN_NAME_MAX)
+        return MSYN_EINVAL;
+    int i = ps->n_muscles++;
+    strcpy(ps->names[i], def->name);
+    strcpy(ps->joints[i], joint_name);
+    ps->muscles[i] = *def;
+    ps->muscles[i].name = ps->names[i];
+    return 0;
+}
+
+void msyn_param_set_copy(msyn_param_set *dst, const msyn_param_set *src)
+{
+    if (dst == src)
+        return;
+    memcpy(dst, src, sizeof *dst);
+    for (int i = 0; i < dst->n_muscles; i++)
+        dst->muscles[i].name = dst->names[i];
+}
+
+static char *slurp(const char *path, char *err, size_t n, int *rc)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        *rc = msyn_fail(err, n, MSYN_EIO, "%s: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    fseek(fp, 0, SEEK_END);
+    long len = ftell(fp);
+    rewind(fp);
+    char *buf = len >= 0 ? malloc((size_t)len + 1) : NULL;
+    if (!buf || fread(buf, 1, (size_t)len, fp) != (size_t)len) {
+        free(buf);
+        fclose(fp);
+        *rc = msyn_fail(err, n, MSYN_EIO, "%s: read failed", path);
+        return NULL;
+    }
+    fclose(fp);
+    buf[len] = '\0';
+    return buf;
+}
+
+// Line and column (1-based) of byte offset off in text.
+static void locate(const char *text, size_t off, int *line, int *col)
+{
+    *line = 1, *col = 1;
+    for (size_t i = 0; i < off && text[i]; i++) {
+        if (text[i] == '\n')
+            ++*line, *col = 1;
+        else
+            ++*col;
+    }
+}
+
+static int number(json_object *o, const char *path, const char *where, const char *key,
+                  double *out, char *err, size_t n)
+{
+    json_object *v;
+    if (!json_object_object_get_ex(o, key, &v))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: missing \"%s\"", path, where, key);
+    json_type t = json_object_get_type(v);
+    if (t != json_type_double && t != json_type_int)
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s.%s: must be a number", path, where, key);
+    *out = json_object_get_double(v);
+    if (!isfinite(*out))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s.%s: must be finite", path, where, key);
+    return 0;
+}
+
+static int text(json_object *o, const char *path, const char *where, const char *key,
+                const char **out, char *err, size_t n)
+{
+    json_object *v;
+    if (!json_object_object_get_ex(o, key, &v))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: missing \"%s\"", path, where, key);
+    if (!json_object_is_type(v, json_type_string))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s.%s: must be a string", path, where, key);
+    *out = json_object_get_string(v);
+    return 0;
+}
+
+static int known_keys(json_object *o, const char *const *keys, const char *path, const char *where,
+                      char *err, size_t n)
+{
+    json_object_object_foreach(o, key, val) {
+        (void)val;
+        int ok = 0;
+        for (int k = 0; keys[k] && !ok; k++)
+            ok = strcmp(keys[k], key) == 0;
+        if (!ok)
+            return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: unknown key \"%s\"", path, where, key);
+    }
+    return 0;
+}
+
+static int read_activation(json_object *root, const char *path, msyn_activation_params *a,
+                           char *err, size_t n)
+{
+    json_object *o;
+    if (!json_object_object_get_ex(root, "activation", &o))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: missing \"activation\"", path);
+    if (!json_object_is_type(o, json_type_object))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: activation: must be an object", path);
+    static const char *const keys[] = {"tau_ne", "tau_act", "tau_deact", NULL};
+    int rc = known_keys(o, keys, path, "activation", err, n);
+    double *dst[3] = {&a->tau_ne, &a->tau_act, &a->tau_deact};
+    for (int k = 0; k < 3 && !rc; k++) {
+        rc = number(o, path, "activation", keys[k], dst[k], err, n);
+        if (!rc && !(*dst[k] > 0.0))
+            rc = msyn_fail(err, n, MSYN_EINVAL, "%s: activation.%s = %g must be > 0", path, keys[k],
+                           *dst[k]);
+    }
+    return rc;
+}
+
+static int read_muscle(json_object *o, int i, const char *path, msyn_param_set *ps, char *err,
+                       size_t n)
+{
+    char where[48];
+    snprintf(where, sizeof where, "muscles[%d]", i);
+    if (!json_object_is_type(o, json_type_object))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: must be an object", path, where);
+    static const char *const keys[] = {"name", "joint", "f0", "l_opt", "l_tendon", "l_rest",
+                                       "moment_arm", "q_rest_deg", "v_max", "curves", NULL};
+    const char *name, *joint, *curves;
+    msyn_muscle_def d = msyn_default_muscle_def();
+    double q_rest_deg;
+    int rc = known_keys(o, keys, path, where, err, n);
+    if (!rc)
+        rc = text(o, path, where, "name", &name, err, n);
+    if (!rc)
+        rc = text(o, path, where, "joint", &joint, err, n);
+    if (!rc)
+        rc = text(o, path, where, "curves", &curves, err, n);
+    double *dst[] = {&d.f0, &d.l_opt, &d.l_tendon, &d.l_rest, &d.moment_arm, &q_rest_deg, &d.v_max};
+    for (int k = 0; k < 7 && !rc; k++)
+        rc = number(o, path, where, keys[k + 2], dst[k], err, n);
+    if (rc)
+        return rc;
+    if (!name[0] || strlen(name) >= MSYN_NAME_MAX)
+        return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.name: must have 1..%d characters", path, where,
+                         MSYN_NAME_MAX - 1);
+    if (!joint[0] || strlen(joint) >= MSYN_NAME_MAX)
+        return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.joint: must have 1..%d characters", path,
+                         where, MSYN_NAME_MAX - 1);
+    int set = msyn_curve_set_from_name(curves);
+    if (set < 0)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "%s: %s.curves: \"%s\" is not \"degroote2016\" or \"thelen2003\"", path, where,
+                         curves);
+    for (int j = 0; j < ps->n_muscles; j++)
+        if (strcmp(ps->names[j], name) == 0)
+            return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.name: \"%s\" is used twice", path, where,
+                             name);
+    d.name = name;
+    d.q_rest = q_rest_deg * M_PI / 180.0;
+    d.curves = (msyn_curve_set)set;
+    msyn_mt_params p = msyn_muscle_def_params(&d);
+    char why[200];
+    if (msyn_mt_params_check(&p, name, why, sizeof why))
+        return msyn_fail(err, n, MSYN_EINVAL, "%s: %s: %s", path, where, why);
+    if (msyn_param_set_add(ps, &d, joint))
+        return msyn_fail(err, n, MSYN_EINVAL, "%s: more than %d muscles", path,
+                         MSYN_PARAMS_MAX_MUSCLES);
+    return 0;
+}
+
+int msyn_param_set_read(const char *path, msyn_param_set *ps, char *err, size_t n)
+{
+    memset(ps, 0, sizeof *ps);
+    int rc = 0;
+    char *buf = slurp(path, err, n, &rc);
+    if (!buf)
+        return rc;
+    json_tokener *tok = json_tokener_new();
+    json_object *root = tok ? json_tokener_parse_ex(tok, buf, (int)strlen(buf) + 1) : NULL;
+    if (!root) {
+        int line, col;
+        locate(buf, tok ? json_tokener_get_parse_end(tok) : 0, &line, &col);
+        rc = msyn_fail(err, n, MSYN_EPARSE, "%s:%d:%d: JSON syntax error: %s", path, line, col,
+                       tok ? json_tokener_error_desc(json_tokener_get_error(tok)) : "out of memory");
+    } else if (!json_object_is_type(root, json_type_object)) {
+        rc = msyn_fail(err, n, MSYN_EPARSE, "%s: the top level must be an object", path);
+    } else {
+        static const char *const keys[] = {"activation", "muscles", NULL};
+        json_object *arr;
+        rc = known_keys(root, keys, path, "top level", err, n);
+        if (!rc)
+            rc = read_activation(root, path, &ps->activation, err, n);
+        if (!rc && !json_object_object_get_ex(root, "muscles", &arr))
+            rc = msyn_fail(err, n, MSYN_EPARSE, "%s: missing \"muscles\"", path);
+        if (!rc && (!json_object_is_type(arr, json_type_array) || json_object_array_length(arr) == 0))
+            rc = msyn_fail(err, n, MSYN_EPARSE, "%s: muscles: must be a non-empty array", path);
+        for (size_t i = 0; !rc && i < json_object_array_length(arr); i++)
+            rc = read_muscle(json_object_array_get_idx(arr, i), (int)i, path, ps, err, n);
+    }
+    if (root)
+        json_object_put(root);
+    if (tok)
+        json_tokener_free(tok);
+    free(buf);
+    if (rc)
+        memset(ps, 0, sizeof *ps);
+    return rc;
+}
+
+int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, size_t n)
+{
+    json_object *root = json_object_new_object(), *act = json_object_new_object();
+    json_object *arr = json_object_new_array();
+    json_object_object_add(act, "tau_ne", json_object_new_double(ps->activation.tau_ne));
+    json_object_object_add(act, "tau_act", json_object_new_double(ps->activation.tau_act));
+    json_object_object_add(act, "tau_deact", json_object_new_double(ps->activation.tau_deact));
+    json_object_object_add(root, "activation", act);
+    for (int i = 0; i < ps->n_muscles; i++) {
+        const msyn_muscle_def *d = &ps->muscles[i];
+        json_object *m = json_object_new_object();
+        json_object_object_add(m, "name", json_object_new_string(ps->names[i]));
+        json_object_object_add(m, "joint", json_object_new_string(ps->joints[i]));
+        json_object_object_add(m, "f0", json_object_new_double(d->f0));
+        json_object_object_add(m, "l_opt", json_object_new_double(d->l_opt));
+        json_object_object_add(m, "l_tendon", json_object_new_double(d->l_tendon));
+        json_object_object_add(m, "l_rest", json_object_new_double(d->l_rest));
+        json_object_object_add(m, "moment_arm", json_object_new_double(d->moment_arm));
+        json_object_object_add(m, "q_rest_deg", json_object_new_double(d->q_rest * 180.0 / M_PI));
+        json_object_object_add(m, "v_max", json_object_new_double(d->v_max));
+        json_object_object_add(m, "curves", json_object_new_string(msyn_curve_set_name(d->curves)));
+        json_object_array_add(arr, m);
+    }
+    json_object_object_add(root, "muscles", arr);
+    msyn_atomic_file f;
+    int rc = msyn_atomic_open(&f, path, err, n);
+    if (!rc) {
+        fprintf(f.fp, "%s\n", json_object_to_json_string_ext(root, JSON_C_TO_STRING_PRETTY |
+                                                                     JSON_C_TO_STRING_SPACED));
+        rc = msyn_atomic_commit(&f, err, n);
+    }
+    json_object_put(root);
+    return rc;
+}
+
+int msyn_param_set_bind(msyn_param_set *ps, const char *const *names, const dJointID *joints,
+                        int n_joints, char *err, size_t n)
+{
+    for (int i = 0; i < ps->n_muscles; i++) {
+        int k = 0;
+        while (k < n_joints && strcmp(names[k], ps->joints[i]) != 0)
+            k++;
+        if (k == n_joints) {
+            char known[256] = "";
+            for (int j = 0; j < n_joints; j++)
+                snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", j ? ", " : "",
+                         names[j]);
+            return msyn_fail(err, n, MSYN_EINVAL, "muscles[%d] (%s).joint: \"%s\" is not one of %s",
+                             i, ps->names[i], ps->joints[i], known);
+        }
+        ps->muscles[i].joint = joints[k];
+    }
+    return 0;
+}
+
+msyn_model_def msyn_param_set_model_def(const msyn_param_set *ps)
+{
+    msyn_model_def md = msyn_default_model_def();
+    md.muscles = ps->muscles;
+    md.n_muscles = ps->n_muscles;
+    md.activation = ps->activation;
+    return md;
+}

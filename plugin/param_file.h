@@ -1,0 +1,41 @@
+// Muscle parameter files (JSON), read and written by the library:
+//   {"activation": {"tau_ne": s, "tau_act": s, "tau_deact": s},
+//    "muscles": [{"name": "m1", "joint": "shoulder_flexion", "f0": N, "l_opt": m,
+//      "l_tendon": m, "l_rest": m, "moment_arm": m, "q_rest_deg": deg,
+//      "v_max": l_opt/s, "curves": "degroote2016" | "thelen2003"}, ...]}
+// Every field is required; unknown keys, wrong types and out-of-bound values
+// are errors naming the file and the key.
+#ifndef MSYN_PARAM_FILE_H
+#define MSYN_PARAM_FILE_H
+
+#include <stddef.h>
+
+#include "muscle_layer.h"
+
+enum { MSYN_PARAMS_MAX_MUSCLES = 64 };
+
+/// A parameter set: muscle definitions whose joints are named, not yet bound.
+/// muscles[i].name points into names[i]: copy sets with msyn_param_set_copy.
+typedef struct msyn_param_set {
+    msyn_activation_params activation;
+    int n_muscles;
+    msyn_muscle_def muscles[MSYN_PARAMS_MAX_MUSCLES]; ///< .name points into names; .joint NULL until bound
+    char names[MSYN_PARAMS_MAX_MUSCLES][MSYN_NAME_MAX];
+    char joints[MSYN_PARAMS_MAX_MUSCLES][MSYN_NAME_MAX]; ///< the DOF each muscle acts on
+} msyn_param_set;
+
+/// Add one muscle (copies the name and joint name); MSYN_EINVAL when full or names too long.
+int msyn_param_set_add(msyn_param_set *ps, const msyn_muscle_def *def, const char *joint_name);
+/// Copy src into dst, pointing dst's names at dst's own storage.
+void msyn_param_set_copy(msyn_param_set *dst, const msyn_param_set *src);
+/// Read a parameter file; 0 or MSYN_EIO/MSYN_EPARSE/MSYN_EINVAL with "FILE: ..." in err.
+int msyn_param_set_read(const char *path, msyn_param_set *ps, char *err, size_t err_len);
+/// Write a parameter file (temporary file, then rename).
+int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, size_t err_len);
+/// Bind each muscle's joint name to one of n hinges named names[k].
+int msyn_param_set_bind(msyn_param_set *ps, const char *const *names, const dJointID *joints,
+                        int n, char *err, size_t err_len);
+/// A model definition over the set's (bound) muscles.
+msyn_model_def msyn_param_set_model_def(const msyn_param_set *ps);
+
+#endif
