@@ -81,23 +81,28 @@ $(BUILD)/obj/%.o: %.c $(HEADERS) $(wildcard demos/*.h) | $(BUILD)/flags.mk
 
 $(BUILD)/libmsyn.a: $(LIB_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	@echo "  AR      $@"
+	@ar rcs $@ $^
 
 $(BUILD)/libmsyn.so: $(LIB_OBJ)
-	$(CC) -shared $(LDFLAGS) -o $@ $^ $(PKG_LIBS)
+	@echo "  LD      $@"
+	@$(CC) -shared $(LDFLAGS) -o $@ $^ $(PKG_LIBS)
 
 $(BUILD)/msyn: $(CLI_OBJ) $(BUILD)/libmsyn.a
-	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
+	@echo "  LD      $@"
+	@$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
 # --- tests ----------------------------------------------------------------
 # Each tests/test_X.c is one program; tests may use the CLI's helpers too.
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $< $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
+	@echo "  LD      $@"
+	@$(CC) $(LDFLAGS) -o $@ $< $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
 # The game-programmer example, built and run with the tests so it stays true.
 $(BUILD)/embed: demos/embed/embed.c $(BUILD)/libmsyn.a | $(BUILD)/flags.mk
-	$(CC) $(CFLAGS) $(PKG_CFLAGS) -o $@ $< $(BUILD)/libmsyn.a $(LDFLAGS) $(PKG_LIBS)
+	@echo "  CC      $@"
+	@$(CC) $(CFLAGS) $(PKG_CFLAGS) -o $@ $< $(BUILD)/libmsyn.a $(LDFLAGS) $(PKG_LIBS)
 
 test: $(TESTS) $(BUILD)/msyn $(BUILD)/embed
 	@MSYN=$(BUILD)/msyn sh tests/run.sh $(TESTS) $(BUILD)/embed
@@ -108,7 +113,8 @@ demo: $(BUILD)/msyn
 
 $(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(PKG_LIBS)
+	@echo "  LD      $@"
+	@$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
 bench: $(BENCH)
 	$(BENCH) --json $(BUILD)/bench.json --cflags "$(OPT) $(SANFLAGS)"
