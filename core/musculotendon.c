@@ -22,6 +22,10 @@ int msyn_mt_params_check(const msyn_mt_params *p, const char *nm, char *err, siz
     if (!isfinite(p->moment_arm) || p->moment_arm == 0.0)
         return msyn_fail(err, n, MSYN_EINVAL,
                          "muscle %s: moment_arm = %g must be finite and non-zero", nm, p->moment_arm);
+    if (!isfinite(p->moment_arm_slope) || fabs(p->moment_arm_slope) > 1.0)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: moment_arm_slope = %g must be within [-1, 1] per rad", nm,
+                         p->moment_arm_slope);
     if (!isfinite(p->q_rest) || fabs(p->q_rest) > M_PI)
         return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: q_rest = %g rad is outside [-pi, pi]", nm,
                          p->q_rest);
@@ -35,7 +39,8 @@ int msyn_mt_params_check(const msyn_mt_params *p, const char *nm, char *err, siz
 
 double msyn_mt_length(const msyn_mt_params *p, double q)
 {
-    return p->l_rest + p->l_tendon - p->moment_arm * (q - p->q_rest);
+    double d = q - p->q_rest;
+    return p->l_rest + p->l_tendon - p->moment_arm * d * (1.0 + 0.5 * p->moment_arm_slope * d);
 }
 
 double msyn_fiber_length(const msyn_mt_params *p, double q)
@@ -43,9 +48,14 @@ double msyn_fiber_length(const msyn_mt_params *p, double q)
     return msyn_mt_length(p, q) - p->l_tendon;
 }
 
-double msyn_fiber_velocity(const msyn_mt_params *p, double qdot)
+double msyn_moment_arm(const msyn_mt_params *p, double q)
 {
-    return -p->moment_arm * qdot;
+    return p->moment_arm * (1.0 + p->moment_arm_slope * (q - p->q_rest));
+}
+
+double msyn_fiber_velocity(const msyn_mt_params *p, double q, double qdot)
+{
+    return -msyn_moment_arm(p, q) * qdot;
 }
 
 double msyn_muscle_force(const msyn_mt_params *p, double a, double l_m, double dl_m)
@@ -63,8 +73,9 @@ msyn_mt_output msyn_mt_evaluate(const msyn_mt_params *p, double a, double q, dou
 {
     msyn_mt_output o;
     o.fiber_length = msyn_fiber_length(p, q);
-    o.fiber_velocity = msyn_fiber_velocity(p, qdot);
+    double r = msyn_moment_arm(p, q);
+    o.fiber_velocity = -r * qdot;
     o.force = msyn_muscle_force(p, a, o.fiber_length, o.fiber_velocity);
-    o.torque = o.force * p->moment_arm;
+    o.torque = o.force * r;
     return o;
 }

@@ -1,5 +1,8 @@
-// A Hill-type musculotendon unit on a pulley of constant moment arm (paper
-// eqs. 3-9): rigid tendon, no pennation. Plain numbers in, plain numbers out.
+// A Hill-type musculotendon unit on a pulley (paper eqs. 3-9): rigid tendon,
+// no pennation. The moment arm is constant, as in the paper, unless a slope s
+// is given: r(q) = r (1 + s (q - q_r)), whose integral gives the length
+// l_mt = l_mtr - r [(q - q_r) + s (q - q_r)^2 / 2] (a muscle whose leverage
+// changes over the range of motion). Plain numbers in, plain numbers out.
 #ifndef MSYN_MUSCULOTENDON_H
 #define MSYN_MUSCULOTENDON_H
 
@@ -14,7 +17,8 @@ typedef struct msyn_mt_params {
     double l_opt;      ///< optimal fibre length l_o (m)
     double l_tendon;   ///< tendon length l_t (m), rigid
     double l_rest;     ///< fibre length at the rest angle, l_mr (m)
-    double moment_arm; ///< r (m); positive when the muscle flexes the DOF
+    double moment_arm; ///< r (m) at q_rest; positive when the muscle flexes the DOF
+    double moment_arm_slope; ///< s (1/rad): relative change of r per radian; 0 = constant
     double q_rest;     ///< rest angle q_r (rad)
     double v_max;      ///< maximum shortening velocity, in l_opt per second
     msyn_curve_set curves;
@@ -33,15 +37,17 @@ typedef struct msyn_mt_output {
 /// "muscle NAME: FIELD = VALUE ..." in err.
 int msyn_mt_params_check(const msyn_mt_params *p, const char *name, char *err, size_t err_len);
 
+/// Moment arm r(q) (m).
+double msyn_moment_arm(const msyn_mt_params *p, double q);
 /// Musculotendon length l_mt = l_mtr - r (q - q_r), l_mtr = l_mr + l_t (eqs. 3-5).
 double msyn_mt_length(const msyn_mt_params *p, double q);
 /// Fibre length l_m = l_mt - l_t (eq. 6).
 double msyn_fiber_length(const msyn_mt_params *p, double q);
-/// Fibre velocity dl_m/dt = -r dq/dt (eq. 7).
-double msyn_fiber_velocity(const msyn_mt_params *p, double qdot);
+/// Fibre velocity dl_m/dt = -r(q) dq/dt (eq. 7).
+double msyn_fiber_velocity(const msyn_mt_params *p, double q, double qdot);
 /// Fibre force F_m = [f_p + a f_l f_v] F0 (eq. 9) at length l_m, velocity dl_m/dt.
 double msyn_muscle_force(const msyn_mt_params *p, double a, double l_m, double dl_m);
-/// Everything at joint angle q, rate qdot and activation a; torque = F_m r (eq. 8).
+/// Everything at joint angle q, rate qdot and activation a; torque = F_m r(q) (eq. 8).
 msyn_mt_output msyn_mt_evaluate(const msyn_mt_params *p, double a, double q, double qdot);
 
 #endif

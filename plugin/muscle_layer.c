@@ -34,7 +34,8 @@ static int positive(double x) { return isfinite(x) && x > 0.0; }
 msyn_mt_params msyn_muscle_def_params(const msyn_muscle_def *d)
 {
     return (msyn_mt_params){.f0 = d->f0, .l_opt = d->l_opt, .l_tendon = d->l_tendon,
-                            .l_rest = d->l_rest, .moment_arm = d->moment_arm, .q_rest = d->q_rest,
+                            .l_rest = d->l_rest, .moment_arm = d->moment_arm,
+                            .moment_arm_slope = d->moment_arm_slope, .q_rest = d->q_rest,
                             .v_max = d->v_max, .curves = d->curves, .tables = NULL};
 }
 

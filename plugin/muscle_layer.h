@@ -29,7 +29,8 @@ typedef struct msyn_muscle_def {
     double l_opt;          ///< optimal fibre length (m), > 0
     double l_tendon;       ///< tendon length (m), >= 0
     double l_rest;         ///< fibre length at q_rest (m), 0.8 < l_rest/l_opt < 1.2
-    double moment_arm;     ///< r (m), non-zero; + flexes the DOF
+    double moment_arm;     ///< r (m) at q_rest, non-zero; + flexes the DOF
+    double moment_arm_slope; ///< relative change of r per radian (default 0: constant r)
     double q_rest;         ///< rest angle (rad), in [-pi, pi]
     double v_max;          ///< max shortening velocity (l_opt/s), > 0
     msyn_curve_set curves; ///< curve family

@@ -133,7 +133,8 @@ static int read_muscle(json_object *o, int i, const char *path, msyn_param_set *
     if (!json_object_is_type(o, json_type_object))
         return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: must be an object", path, where);
     static const char *const keys[] = {"name", "joint", "f0", "l_opt", "l_tendon", "l_rest",
-                                       "moment_arm", "q_rest_deg", "v_max", "curves", NULL};
+                                       "moment_arm", "q_rest_deg", "v_max", "curves",
+                                       "moment_arm_slope", NULL};
     const char *name, *joint, *curves;
     msyn_muscle_def d = msyn_default_muscle_def();
     double q_rest_deg;
@@ -147,6 +148,8 @@ static int read_muscle(json_object *o, int i, const char *path, msyn_param_set *
     double *dst[] = {&d.f0, &d.l_opt, &d.l_tendon, &d.l_rest, &d.moment_arm, &q_rest_deg, &d.v_max};
     for (int k = 0; k < 7 && !rc; k++)
         rc = number(o, path, where, keys[k + 2], dst[k], err, n);
+    if (!rc && json_object_object_get_ex(o, "moment_arm_slope", NULL))
+        rc = number(o, path, where, "moment_arm_slope", &d.moment_arm_slope, err, n);
     if (rc)
         return rc;
     if (!name[0] || strlen(name) >= MSYN_NAME_MAX)
@@ -234,6 +237,8 @@ int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, 
         json_object_object_add(m, "l_tendon", json_object_new_double(d->l_tendon));
         json_object_object_add(m, "l_rest", json_object_new_double(d->l_rest));
         json_object_object_add(m, "moment_arm", json_object_new_double(d->moment_arm));
+        if (d->moment_arm_slope != 0.0)
+            json_object_object_add(m, "moment_arm_slope", json_object_new_double(d->moment_arm_slope));
         json_object_object_add(m, "q_rest_deg", json_object_new_double(d->q_rest * 180.0 / M_PI));
         json_object_object_add(m, "v_max", json_object_new_double(d->v_max));
         json_object_object_add(m, "curves", json_object_new_string(msyn_curve_set_name(d->curves)));

@@ -3,7 +3,8 @@
 //    "muscles": [{"name": "m1", "joint": "shoulder_flexion", "f0": N, "l_opt": m,
 //      "l_tendon": m, "l_rest": m, "moment_arm": m, "q_rest_deg": deg,
 //      "v_max": l_opt/s, "curves": "degroote2016" | "thelen2003"}, ...]}
-// Every field is required; unknown keys, wrong types and out-of-bound values
+// plus an optional "moment_arm_slope" (1/rad, default 0: constant moment arm).
+// Every other field is required; unknown keys, wrong types and out-of-bound values
 // are errors naming the file and the key.
 #ifndef MSYN_PARAM_FILE_H
 #define MSYN_PARAM_FILE_H

@@ -6,6 +6,7 @@
 #include <cmocka.h>
 #include <math.h>
 
+#include "errors.h"
 #include "musculotendon.h"
 
 #define NEAR(x, y, tol) assert_true(fabs((x) - (y)) <= (tol))
@@ -26,7 +27,7 @@ static void geometry(void **s)
     // flexing by 0.2 rad shortens a flexor by r * 0.2 = 0.006 m
     NEAR(msyn_mt_length(&p, 0.7), 0.3823 - 0.006, 1e-15);
     NEAR(msyn_fiber_length(&p, 0.7), 0.104, 1e-15);
-    NEAR(msyn_fiber_velocity(&p, 2.0), -0.06, 1e-15);
+    NEAR(msyn_fiber_velocity(&p, 0.7, 2.0), -0.06, 1e-15);
     p.moment_arm = -0.022; // an extensor lengthens when the joint flexes
     NEAR(msyn_fiber_length(&p, 0.7), 0.11 + 0.0044, 1e-15);
 }
@@ -51,8 +52,28 @@ static void force_and_torque(void **s)
     NEAR(msyn_muscle_force(&p, 1.0, lm, v), expect, 1e-10);
 }
 
+static void varying_moment_arm(void **s)
+{
+    (void)s;
+    msyn_mt_params p = biceps();
+    p.moment_arm_slope = 0.2; // r grows 20% per radian of flexion past q_r
+    NEAR(msyn_moment_arm(&p, 1.5), 0.03 * 1.2, 1e-15);
+    // length: l_mtr - r (d + s d^2 / 2) at d = 1: 0.3823 - 0.03 * 1.1
+    NEAR(msyn_mt_length(&p, 1.5), 0.3823 - 0.033, 1e-15);
+    // the length's derivative is -r(q): virtual work, torque = F r(q)
+    double h = 1e-6, dl = (msyn_mt_length(&p, 1.2 + h) - msyn_mt_length(&p, 1.2 - h)) / (2 * h);
+    NEAR(dl, -msyn_moment_arm(&p, 1.2), 1e-9);
+    msyn_mt_output o = msyn_mt_evaluate(&p, 0.5, 1.2, 1.0);
+    NEAR(o.torque, o.force * msyn_moment_arm(&p, 1.2), 1e-12);
+    NEAR(o.fiber_velocity, -msyn_moment_arm(&p, 1.2), 1e-15);
+    char err[128];
+    p.moment_arm_slope = 2.0;
+    assert_int_equal(msyn_mt_params_check(&p, "b", err, sizeof err), MSYN_EINVAL);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(geometry), cmocka_unit_test(force_and_torque)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(geometry), cmocka_unit_test(force_and_torque),
+                                       cmocka_unit_test(varying_moment_arm)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -61,6 +61,7 @@ static void round_trip(void **s)
     msyn_arm_param_defaults(&a);
     a.muscles[2].curves = MSYN_CURVES_THELEN2003;
     a.muscles[2].q_rest = 0.123456789;
+    a.muscles[3].moment_arm_slope = -0.25;
     char path[256], err[256];
     snprintf(path, sizeof path, "%s/out.json", dir);
     assert_int_equal(msyn_param_set_write(path, &a, err, sizeof err), 0);
@@ -72,6 +73,7 @@ static void round_trip(void **s)
         assert_true(b.muscles[i].f0 == a.muscles[i].f0);
         assert_true(b.muscles[i].l_rest == a.muscles[i].l_rest);
         assert_true(b.muscles[i].moment_arm == a.muscles[i].moment_arm);
+        assert_true(b.muscles[i].moment_arm_slope == a.muscles[i].moment_arm_slope);
         assert_true(fabs(b.muscles[i].q_rest - a.muscles[i].q_rest) < 1e-15);
         assert_int_equal(b.muscles[i].curves, a.muscles[i].curves);
     }
