@@ -63,23 +63,23 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Sampling rate from time_s; rejects uneven steps (more than 1% off the mean).
+// Sampling rate from time_s; every step must match the first one within 1%.
 static int sampling_rate(const trial *tr, double *fs)
 {
     const msyn_table *t = &tr->t;
     int n = t->n_rows, w = t->n_cols;
-    double t0 = t->data[0], t1 = t->data[(size_t)(n - 1) * (size_t)w], dt = (t1 - t0) / (n - 1);
-    for (int r = 1; r < n; r++) {
+    double first = t->data[(size_t)w] - t->data[0];
+    for (int r = 2; r < n; r++) {
         double step = t->data[(size_t)r * (size_t)w] - t->data[(size_t)(r - 1) * (size_t)w];
-        if (fabs(step - dt) > 0.01 * dt) {
+        if (fabs(step - first) > 0.01 * first) {
             fprintf(stderr,
-                    "msyn extract: %s:%d:1 (time_s): step %g s is not the mean step %g s; "
+                    "msyn extract: %s:%d:1 (time_s): step %g s differs from the first step %g s; "
                     "samples must be evenly spaced\n",
-                    tr->path, msyn_table_line(t, r), step, dt);
+                    tr->path, msyn_table_line(t, r), step, first);
             return -1;
         }
     }
-    *fs = 1.0 / dt;
+    *fs = (n - 1) / (t->data[(size_t)(n - 1) * (size_t)w] - t->data[0]);
     return 0;
 }
 
