@@ -13,5 +13,6 @@ void bench_report(const char *name, double value, const char *unit, const char *
 
 /// Benchmark groups, one per file in tests/bench/.
 void bench_muscle(void);
+void bench_synergy(void);
 
 #endif
