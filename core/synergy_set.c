@@ -167,8 +167,9 @@ int msyn_name_map(const char *const *have, int n_have, const char *const *want, 
     return 0;
 }
 
-int msyn_synergy_set_select(const msyn_synergy_set *s, const char *const *keep, int n_keep,
-                            msyn_synergy_set *out, char *err, size_t n)
+int msyn_synergy_set_select(const msyn_synergy_set *s, const char *const *keep,
+                            const char *const *as, int n_keep, msyn_synergy_set *out, char *err,
+                            size_t n)
 {
     memset(out, 0, sizeof *out);
     if (n_keep < 1)
@@ -177,7 +178,12 @@ int msyn_synergy_set_select(const msyn_synergy_set *s, const char *const *keep, 
     if (!idx)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     int rc = msyn_name_map((const char *const *)s->muscles, s->n_muscles, keep, n_keep, idx, err, n);
-    if (!rc && (rc = msyn_synergy_set_init(out, n_keep, s->n_synergies, s->C ? s->n_samples : 0, keep)))
+    for (int i = 0; as && !rc && i < n_keep; i++)
+        for (int d = 0; d < i && !rc; d++)
+            if (!strcmp(as[i], as[d]))
+                rc = msyn_fail(err, n, MSYN_EINVAL, "muscle name '%s' given twice", as[i]);
+    if (!rc && (rc = msyn_synergy_set_init(out, n_keep, s->n_synergies, s->C ? s->n_samples : 0,
+                                           as ? as : keep)))
         msyn_fail(err, n, rc, "out of memory");
     if (!rc) {
         int k = s->n_synergies;

@@ -30,9 +30,11 @@ int msyn_synergy_set_read(msyn_synergy_set *s, const char *w_path, const char *c
 /// repeated name.
 int msyn_name_map(const char *const *have, int n_have, const char *const *want, int n_want,
                   int *index, char *err, size_t err_len);
-/// A new set holding only the rows named in keep, in that order (C and times copied as they are).
-int msyn_synergy_set_select(const msyn_synergy_set *s, const char *const *keep, int n_keep,
-                            msyn_synergy_set *out, char *err, size_t err_len);
+/// A new set holding only the rows named in keep, in that order, renamed as[i] if as is not NULL
+/// (a channel -> model muscle mapping); C and times are copied as they are.
+int msyn_synergy_set_select(const msyn_synergy_set *s, const char *const *keep,
+                            const char *const *as, int n_keep, msyn_synergy_set *out, char *err,
+                            size_t err_len);
 /// Split a comma-separated list into *names (one allocation; free(*names)); blanks trimmed.
 int msyn_split_names(const char *list, char ***names, int *n);
 

@@ -28,8 +28,9 @@ static void help(FILE *fp)
             "principal pivoting). Several --emg files are trials, concatenated in time.\n\n"
             "  --emg FILE         EMG CSV; repeat for more trials (same channels in each)\n"
             "  --channels a,b,..  extract from these channels only (default: all)\n"
-            "  --keep a,b,..      keep only these rows of W in the outputs (e.g. the model's\n"
-            "                     muscles), after extracting from all --channels\n"
+            "  --keep a[=m1],..   keep only these rows of W in the outputs (e.g. the model's\n"
+            "                     muscles), after extracting from all --channels; a=m1 renames\n"
+            "                     channel a to model muscle m1 in W.csv and the figures\n"
             "  --raw              input is raw EMG (default): band-pass 10-450 Hz, rectify,\n"
             "                     6 Hz low-pass, all zero-phase; needs >= 1000 Hz\n"
             "  --envelope         input is already an envelope (every value >= 0)\n"
@@ -291,7 +292,8 @@ int msyn_cmd_extract(int argc, char **argv)
 
     double t_start = now();
     int status = MSYN_EXIT_BAD_INPUT, m = 0, n_keep = 0, n_mvc = 0, reached = 1;
-    char err[1024], **chan = NULL, **kept = NULL, **mvc_txt = NULL;
+    char err[1024], **chan = NULL, **kept = NULL, **kept_as = NULL, **mvc_txt = NULL;
+    int renamed = 0;
     int *col = NULL;
     double *mvc = NULL, *scale = NULL, *A = NULL, *vaf_by_n = NULL;
     trial tr[MAX_TRIALS];
@@ -382,9 +384,30 @@ int msyn_cmd_extract(int argc, char **argv)
     }
     if (keep) {
         int *idx = NULL;
-        if (msyn_split_names(keep, &kept, &n_keep) || !(idx = malloc(sizeof(int) * (size_t)n_keep))) {
+        if (msyn_split_names(keep, &kept, &n_keep) || !(idx = malloc(sizeof(int) * (size_t)n_keep)) ||
+            !(kept_as = malloc(sizeof(char *) * (size_t)n_keep))) {
+            free(idx);
             fprintf(stderr, "msyn extract: --keep: empty name in '%s'\n", keep);
             goto done;
+        }
+        // "channel=muscle" items map a channel onto a model muscle's name.
+        for (int i = 0; i < n_keep; i++) {
+            char *eq = strchr(kept[i], '=');
+            kept_as[i] = eq ? eq + 1 : kept[i];
+            if (eq)
+                *eq = '\0';
+            if (!kept[i][0] || !kept_as[i][0]) {
+                free(idx);
+                fprintf(stderr, "msyn extract: --keep: empty name in '%s'\n", keep);
+                goto done;
+            }
+            renamed |= eq != NULL;
+            for (int d = 0; d < i; d++)
+                if (!strcmp(kept_as[i], kept_as[d])) {
+                    free(idx);
+                    fprintf(stderr, "msyn extract: --keep: muscle name '%s' given twice\n", kept_as[i]);
+                    goto done;
+                }
         }
         int rc = msyn_name_map((const char *const *)chan, m, (const char *const *)kept, n_keep, idx,
                                err, sizeof err);
@@ -521,8 +544,13 @@ int msyn_cmd_extract(int argc, char **argv)
     }
     double vaf_keep = res.vaf, r2_keep = res.r2;
     if (keep) {
-        if (msyn_synergy_set_select(&all, (const char *const *)kept, n_keep, &outset, err, sizeof err))
-            goto oom;
+        if (msyn_synergy_set_select(&all, (const char *const *)kept,
+                                    renamed ? (const char *const *)kept_as : NULL, n_keep, &outset,
+                                    err, sizeof err)) {
+            fprintf(stderr, "msyn extract: --keep: %s\n", err);
+            status = MSYN_EXIT_BAD_INPUT;
+            goto done;
+        }
         double *Ak = malloc(sizeof(double) * (size_t)n_keep * total);
         int *idx = malloc(sizeof(int) * (size_t)n_keep);
         if (!Ak || !idx) {
@@ -586,6 +614,8 @@ int msyn_cmd_extract(int argc, char **argv)
     json_object_object_add(rep, "samples", json_object_new_int64((int64_t)total));
     json_object_object_add(rep, "channels", string_array(chan, m));
     json_object_object_add(rep, "muscles_out", string_array(ws->muscles, ws->n_muscles));
+    if (keep)
+        json_object_object_add(rep, "muscles_out_channels", string_array(kept, n_keep));
     json_object_object_add(rep, "n_synergies", json_object_new_int(k));
     json_object_object_add(rep, "n_synergies_rule",
                            json_object_new_string(n_syn ? "given" : "smallest N with VAF >= threshold"));
@@ -660,6 +690,6 @@ done:
     for (int i = 0; i < n_trials; i++)
         msyn_table_free(&tr[i].t);
     free(chan);
-    free(kept), free(mvc_txt), free(col), free(mvc), free(scale), free(A), free(vaf_by_n);
+    free(kept), free(kept_as), free(mvc_txt), free(col), free(mvc), free(scale), free(A), free(vaf_by_n);
     return status;
 }

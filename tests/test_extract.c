@@ -192,13 +192,13 @@ static void cli_outputs(void **s)
     // a named subset, rows kept for the model, resampled, two trials, given N
     const char *args2[] = {"--emg", PYOMECA, "--emg", PYOMECA, "--channels",
                            "Delt_ant_EMG1,Delt_post_EMG3,Biceps_EMG4,Triceps_EMG5,Pec_IM_EMG12,Gd_dors_IM_EMG13,Supra_EMG9",
-                           "--keep", "Biceps_EMG4,Triceps_EMG5,Delt_ant_EMG1", "--rate", "100",
+                           "--keep", "Biceps_EMG4=m3,Triceps_EMG5=m4,Delt_ant_EMG1=m1", "--rate", "100",
                            "--synergies", "3", "--out", out, "--report", tmp(rep, "r2.json")};
     assert_int_equal(run(msg, sizeof msg, 16, args2), MSYN_EXIT_OK);
     assert_int_equal(msyn_synergy_set_read(&set, w, c, err, sizeof err), 0);
     assert_int_equal(set.n_muscles, 3);
     assert_int_equal(set.n_synergies, 3);
-    assert_string_equal(set.muscles[0], "Biceps_EMG4");
+    assert_string_equal(set.muscles[0], "m3"); // channel Biceps_EMG4 feeds model muscle m3
     assert_int_equal(set.n_samples, 2 * 580); // 5.7995 s at 100 Hz: 580 samples per trial
     for (int i = 1; i < set.n_samples; i++)
         assert_true(set.time[i] > set.time[i - 1]);
@@ -230,6 +230,8 @@ static void cli_bad_input(void **s)
         {"time_s,a,b\n0,1,2\n0.01,1,2\n0.02,2,1\n", {"--envelope", "--channels", "a,zz"},
          "x.csv:1: no channel or muscle named 'zz'"},
         {"time_s,a,b\n0,1,2\n0.01,1,2\n0.02,2,1\n", {"--envelope", "--keep", "q"}, "--keep: no channel or muscle named 'q'"},
+        {"time_s,a,b\n0,1,2\n0.01,1,2\n0.02,2,1\n", {"--envelope", "--keep", "a=x,b=x"},
+         "--keep: muscle name 'x' given twice"},
         {"time_s,a,b\n0,1,2\n0.01,1,2\n0.03,2,1\n", {"--envelope"}, "x.csv:4:1 (time_s): step"},
         {"time_s,a,b\n0,1,2\n0.01,1,2\n0.02,2,1\n", {0}, "x.csv:2:1 (time_s): sampled at 100 Hz"},
         {"time_s,a,b\n0,1,2\n0.01,1,x\n", {0}, "x.csv:3:3 (b): 'x' is not a number"},
@@ -282,14 +284,22 @@ static void synergy_files(void **s)
         assert_true(fabs(b.C[i] - a.C[i]) < 1e-9);
     assert_string_equal(b.muscles[2], "m3");
     const char *keep[] = {"m3", "m1"};
-    assert_int_equal(msyn_synergy_set_select(&b, keep, 2, &c, err, sizeof err), 0);
+    assert_int_equal(msyn_synergy_set_select(&b, keep, NULL, 2, &c, err, sizeof err), 0);
     assert_true(c.W[0] == b.W[4] && c.W[3] == b.W[1]);
+    assert_string_equal(c.muscles[0], "m3");
     msyn_synergy_set_free(&c);
+    const char *as[] = {"wrist_flexor", "deltoid"};
+    assert_int_equal(msyn_synergy_set_select(&b, keep, as, 2, &c, err, sizeof err), 0);
+    assert_string_equal(c.muscles[1], "deltoid");
+    assert_true(c.W[2] == b.W[0]);
+    msyn_synergy_set_free(&c);
+    const char *as2[] = {"x", "x"};
+    assert_int_equal(msyn_synergy_set_select(&b, keep, as2, 2, &c, err, sizeof err), MSYN_EINVAL);
     const char *bad[] = {"m1", "m9"};
-    assert_int_equal(msyn_synergy_set_select(&b, bad, 2, &c, err, sizeof err), MSYN_EINVAL);
+    assert_int_equal(msyn_synergy_set_select(&b, bad, NULL, 2, &c, err, sizeof err), MSYN_EINVAL);
     assert_non_null(strstr(err, "'m9'"));
     const char *twice[] = {"m1", "m1"};
-    assert_int_equal(msyn_synergy_set_select(&b, twice, 2, &c, err, sizeof err), MSYN_EINVAL);
+    assert_int_equal(msyn_synergy_set_select(&b, twice, NULL, 2, &c, err, sizeof err), MSYN_EINVAL);
     msyn_synergy_set_free(&b);
     // a negative weight is named by line and column
     write_file(w, "muscle,w1,w2\nm1,0.5,0.2\nm2,0.1,-0.3\n");
