@@ -506,7 +506,8 @@ int msyn_cmd_extract(int argc, char **argv)
         scale[c] = 1.0;
         if (normalise && msyn_emg_normalise(A + (size_t)c * total, (int)total, mvc ? mvc[c] : 0.0,
                                             &scale[c])) {
-            fprintf(stderr, "msyn extract: channel %s is zero throughout (cannot normalise)\n", chan[c]);
+            fprintf(stderr, "msyn extract: %s:1:%d (%s): the channel's envelope is zero throughout "
+                            "(cannot normalise)\n", emg[0], col[c] + 1, chan[c]);
             status = MSYN_EXIT_BAD_INPUT;
             goto done;
         }

@@ -235,6 +235,7 @@ static void cli_bad_input(void **s)
         {"time_s,a,b\n0,1,2\n0.01,1,2\n0.03,2,1\n", {"--envelope"}, "x.csv:4:1 (time_s): step"},
         {"time_s,a,b\n0,1,2\n0.01,1,2\n0.02,2,1\n", {0}, "x.csv:2:1 (time_s): sampled at 100 Hz"},
         {"time_s,a,b\n0,1,2\n0.01,1,x\n", {0}, "x.csv:3:3 (b): 'x' is not a number"},
+        {"time_s,a,b\n0,1,0\n0.01,1,0\n0.02,2,0\n", {"--envelope"}, "x.csv:1:3 (b): the channel's envelope is zero"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         write_file(tmp(f, "x.csv"), cases[i].csv);
