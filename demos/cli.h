@@ -12,8 +12,11 @@ enum { MSYN_EXIT_OK = 0, MSYN_EXIT_INTERNAL = 1, MSYN_EXIT_BAD_INPUT = 2 };
 typedef int (*msyn_command_fn)(int argc, char **argv);
 
 int msyn_cmd_demo(int argc, char **argv);
+int msyn_cmd_bvh(int argc, char **argv);
+int msyn_cmd_replay(int argc, char **argv);
 int msyn_cmd_extract(int argc, char **argv);
 int msyn_cmd_simulate(int argc, char **argv);
+int msyn_cmd_twin(int argc, char **argv);
 
 /// Parse a finite double option value; on error print "msyn NAME: --OPT: ..." and return -1.
 int msyn_cli_double(const char *cmd, const char *opt, const char *text, double *out);

@@ -10,8 +10,11 @@ static const struct {
     const char *summary;
 } commands[] = {
     {"demo", msyn_cmd_demo, "the main job on the bundled data: table + figures"},
+    {"bvh", msyn_cmd_bvh, "BVH mocap -> right-arm flexion trajectory CSV (and all 32 DOF)"},
+    {"replay", msyn_cmd_replay, "kinematic replay of a BVH on the skeleton, contact sheet PNG"},
     {"extract", msyn_cmd_extract, "EMG chain + NMF -> W, C, VAF, figures"},
     {"simulate", msyn_cmd_simulate, "forward simulation from activations, excitations or synergies"},
+    {"twin", msyn_cmd_twin, "generate a recorded-twin data set with known truth"},
 };
 
 static void usage(FILE *fp)

@@ -1,5 +1,6 @@
 #include "cmu_mapping.h"
 #include "errors.h"
+#include "resample.h"
 #include "rotation.h"
 
 #include <math.h>
@@ -14,7 +15,8 @@ const msyn_bvh_map msyn_cmu_map = {
               "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", "LeftToeBase"},
     .end = {[MSYN_MAP_HEAD_END] = 1, [MSYN_MAP_R_THUMB_END] = 1, [MSYN_MAP_R_TOE_END] = 1,
             [MSYN_MAP_L_TOE_END] = 1},
-    .unit = 0.0254 / 0.45};
+    .unit = 0.0254 / 0.45,
+    .first_frame = 1};
 
 const char *const msyn_map_point_names[MSYN_MAP_POINTS] = {
     "hips", "spine", "spine_top", "neck", "head", "head_end",
@@ -36,6 +38,9 @@ int msyn_mocap_init(msyn_mocap *m, const msyn_bvh *bvh, const msyn_bvh_map *map,
     m->map = *map;
     if (!(map->unit > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "mapping: unit must be > 0");
+    if (map->first_frame < 0 || map->first_frame >= bvh->n_frames)
+        return msyn_fail(err, n, MSYN_EINVAL, "mapping: first frame %d but the file has %d frames",
+                         map->first_frame, bvh->n_frames);
     if (bvh->n_joints > 64)
         return msyn_fail(err, n, MSYN_EINVAL, "mapping: more than 64 BVH joints");
     for (int i = 0; i < MSYN_MAP_POINTS; i++) {
@@ -187,10 +192,10 @@ static double angle_between(const double a[3], const double b[3])
 void msyn_mocap_fit_dims(const msyn_mocap *m, msyn_skeleton_dims *d)
 {
     const msyn_bvh *b = m->bvh;
-    int nf = b->n_frames;
+    int f0 = m->map.first_frame, nf = b->n_frames - f0;
     double pts[3 * MSYN_MAP_POINTS];
     double acc[36] = {0}, side_acc[2][2] = {{0, 0}, {0, 0}};
-    for (int f = 0; f < nf; f++) {
+    for (int f = f0; f < b->n_frames; f++) {
         fk(m, f, pts, NULL);
         double v[3], T[9], w[3];
         // Right side in acc[i], left in acc[i + 12].
@@ -391,4 +396,64 @@ void msyn_mocap_reference_flexion(const msyn_mocap *m, int f, double out[3])
     for (int k = 0; k < 3; k++)
         h[k] -= d * r[k];
     out[2] = atan2(dot(h, p), dot(h, ax));
+}
+
+void msyn_trajectory_free(msyn_trajectory *t)
+{
+    free(t->q);
+    free(t->qd);
+    memset(t, 0, sizeof *t);
+}
+
+int msyn_mocap_trajectory(const msyn_mocap *m, double from_s, double to_s, double rate_hz,
+                          msyn_trajectory *out, char *err, size_t n)
+{
+    memset(out, 0, sizeof *out);
+    const msyn_bvh *b = m->bvh;
+    int f0 = m->map.first_frame, nf = b->n_frames - f0;
+    double ft = b->frame_time, end = (nf - 1) * ft;
+    if (to_s < 0)
+        to_s = end;
+    if (!(rate_hz > 0 && rate_hz <= 1e5))
+        return msyn_fail(err, n, MSYN_EINVAL, "rate %g Hz not in (0, 1e5]", rate_hz);
+    if (!(from_s >= 0 && to_s <= end + 1e-9 && to_s > from_s))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "time window [%g, %g] s not inside the motion [0, %g] s", from_s, to_s, end);
+    if (nf < 2)
+        return msyn_fail(err, n, MSYN_EINVAL, "need at least 2 motion frames");
+    double dt = 1.0 / rate_hz;
+    int ns = (int)floor((to_s - from_s) / dt + 1e-9) + 1;
+    double *all = malloc(sizeof(double) * (size_t)nf * MSYN_SKEL_DOF);
+    double *tin = malloc(sizeof(double) * (size_t)nf), *col = malloc(sizeof(double) * (size_t)nf);
+    double *tout = malloc(sizeof(double) * (size_t)ns), *yo = malloc(sizeof(double) * (size_t)ns);
+    double *dyo = malloc(sizeof(double) * (size_t)ns);
+    out->q = malloc(sizeof(double) * (size_t)ns * MSYN_SKEL_DOF);
+    out->qd = malloc(sizeof(double) * (size_t)ns * MSYN_SKEL_DOF);
+    int rc = 0;
+    if (!all || !tin || !col || !tout || !yo || !dyo || !out->q || !out->qd) {
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+        goto done;
+    }
+    msyn_mocap_dofs(m, f0, b->n_frames, all);
+    for (int i = 0; i < nf; i++)
+        tin[i] = i * ft;
+    for (int i = 0; i < ns; i++)
+        tout[i] = from_s + i * dt;
+    for (int d = 0; d < MSYN_SKEL_DOF && !rc; d++) {
+        for (int i = 0; i < nf; i++)
+            col[i] = all[(size_t)i * MSYN_SKEL_DOF + d];
+        rc = msyn_resample_cubic(tin, col, nf, tout, ns, yo, dyo);
+        for (int i = 0; i < ns && !rc; i++) {
+            out->q[(size_t)i * MSYN_SKEL_DOF + d] = yo[i];
+            out->qd[(size_t)i * MSYN_SKEL_DOF + d] = dyo[i];
+        }
+    }
+    if (rc)
+        rc = msyn_fail(err, n, rc, "resampling failed");
+    out->n = ns, out->n_dof = MSYN_SKEL_DOF, out->dt = dt, out->t0 = from_s;
+done:
+    free(all), free(tin), free(col), free(tout), free(yo), free(dyo);
+    if (rc)
+        msyn_trajectory_free(out);
+    return rc;
 }

@@ -28,7 +28,8 @@ enum {
 typedef struct msyn_bvh_map {
     const char *joint[MSYN_MAP_POINTS];
     int end[MSYN_MAP_POINTS];
-    double unit; ///< metres per file length unit
+    double unit;     ///< metres per file length unit
+    int first_frame; ///< first motion frame (CMU: 1, frame 0 is a T-pose); time 0 there
 } msyn_bvh_map;
 
 /// The CMU mapping (cgspeed BVH, unit 0.0254/0.45 m by the ASF "length 0.45").
@@ -56,6 +57,21 @@ void msyn_mocap_fit_dims(const msyn_mocap *m, msyn_skeleton_dims *dims);
 void msyn_mocap_frame_dofs(const msyn_mocap *m, int f, const double *prev, double q[MSYN_SKEL_DOF]);
 /// DOF series of frames [f0, f1): q[(f - f0) * 32 + d], continuous in time.
 void msyn_mocap_dofs(const msyn_mocap *m, int f0, int f1, double *q);
+/// DOF trajectories sampled at a fixed rate: q and qdot per sample, row-major.
+typedef struct msyn_trajectory {
+    int n, n_dof;    ///< samples, DOF (32)
+    double dt;       ///< sample interval (s)
+    double t0;       ///< time of sample 0 (s, mocap time: first_frame = 0)
+    double *q, *qd;  ///< n x n_dof (rad, m; rad/s, m/s)
+} msyn_trajectory;
+
+/// Resample the DOF of the mocap between from_s and to_s (mocap time; to_s < 0 = end)
+/// at rate_hz with natural cubic splines (q and its exact derivative).
+/// 0, or MSYN_EINVAL / MSYN_ENOMEM with a message.
+int msyn_mocap_trajectory(const msyn_mocap *m, double from_s, double to_s, double rate_hz,
+                          msyn_trajectory *out, char *err, size_t err_len);
+/// Free a trajectory's arrays and zero it.
+void msyn_trajectory_free(msyn_trajectory *t);
 /// Reference-CSV definitions (data/README): thorax sagittal shoulder angle, elbow
 /// included-angle flexion, hand-frame wrist flexion, for frame f (rad).
 void msyn_mocap_reference_flexion(const msyn_mocap *m, int f, double out[3]);
