@@ -32,10 +32,10 @@ int msyn_spline_init(const double *t, const double *y, int n, double *m2)
 double msyn_spline_eval(const double *t, const double *y, const double *m2, int n, double x,
                         double *dy)
 {
-    if (x <= t[0] || x >= t[n - 1]) {
+    if (x < t[0] || x > t[n - 1]) {
         if (dy)
             *dy = 0;
-        return x <= t[0] ? y[0] : y[n - 1];
+        return x < t[0] ? y[0] : y[n - 1];
     }
     int lo = 0, hi = n - 1;
     while (hi - lo > 1) {

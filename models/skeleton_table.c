@@ -201,8 +201,8 @@ int msyn_skeleton_table(const msyn_skeleton_dims *d, double mass,
             f[ua + 2] * mass);
         if (side == 0) {
             o[ua].n_hinges = 3;
-            set_axis(&o[ua], 0, "abduction", -1, 0, 0, -45, 180);
-            set_axis(&o[ua], 1, "flexion", 0, -1, 0, -90, 180);
+            set_axis(&o[ua], 0, "abduction", -1, 0, 0, -45, 170);
+            set_axis(&o[ua], 1, "flexion", 0, -1, 0, -90, 170);
             set_axis(&o[ua], 2, "internal_rotation", 0, 0, 1, -120, 120);
             o[ua + 1].n_hinges = 2;
             set_axis(&o[ua + 1], 0, "flexion", 0, -1, 0, -5, 150);
@@ -212,8 +212,8 @@ int msyn_skeleton_table(const msyn_skeleton_dims *d, double mass,
             set_axis(&o[ua + 2], 1, "radial_deviation", -1, 0, 0, -40, 30);
         } else {
             o[ua].n_hinges = 2;
-            set_axis(&o[ua], 0, "abduction", 1, 0, 0, -45, 180);
-            set_axis(&o[ua], 1, "flexion", 0, -1, 0, -90, 180);
+            set_axis(&o[ua], 0, "abduction", 1, 0, 0, -45, 170);
+            set_axis(&o[ua], 1, "flexion", 0, -1, 0, -90, 170);
             o[ua + 1].n_hinges = 1;
             set_axis(&o[ua + 1], 0, "flexion", 0, -1, 0, -5, 150);
             o[ua + 2].n_hinges = 1;
