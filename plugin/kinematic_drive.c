@@ -39,6 +39,7 @@ static void refresh(msyn_skeleton *sk)
         if (!sk->node_kin[i])
             dBodyEnable(sk->node_body[i]);
     for (int i = 0; i < sk->n_nodes; i++) {
+        sk->node_boundary[i] = 0;
         if (!sk->node_kin[i])
             continue;
         int near = 0, p = sk->node_parent[i];
@@ -47,11 +48,18 @@ static void refresh(msyn_skeleton *sk)
         for (int c = 0; c < sk->n_nodes && !near; c++)
             if (sk->node_parent[c] == i && !sk->node_kin[c])
                 near = 1;
+        sk->node_boundary[i] = near;
         if (near)
             dBodyEnable(sk->node_body[i]);
         else
             dBodyDisable(sk->node_body[i]);
     }
+    // Mark the kinematic ancestors of boundary bodies (lazy drive computes their FK).
+    for (int i = 0; i < sk->n_nodes; i++)
+        if (sk->node_boundary[i] == 1)
+            for (int p = sk->node_parent[i]; p >= 0; p = sk->node_parent[p])
+                if (!sk->node_boundary[p])
+                    sk->node_boundary[p] = 2;
     for (int d = MSYN_SK_ROOT_DOF; d < sk->n_dof; d++) {
         dJointID j = sk->dof_joint[d];
         int servo = sk->kinematic[d];
@@ -116,7 +124,7 @@ void msyn_skeleton_set_targets(msyn_skeleton *sk, const double *q, const double 
 
 void msyn_skeleton_drive(msyn_skeleton *sk, double dt)
 {
-    msyn_skeleton_place_kinematic(sk, sk->q_target, sk->qd_target);
+    msyn_skeleton_place_kinematic(sk, sk->q_target, sk->qd_target, sk->lazy_kinematic);
     double k = sk->servo_gain > 0 ? sk->servo_gain : 1.0 / dt;
     for (int oi = 0; oi < sk->n_nodes; oi++) {
         int i = sk->node_order[oi], d = sk->node_dof[i];
@@ -140,4 +148,9 @@ int msyn_skeleton_step(msyn_skeleton *sk, double dt, char *err, size_t n)
                              sk->spec[sk->node_segment[i]].name, i);
     }
     return 0;
+}
+
+void msyn_skeleton_sync(msyn_skeleton *sk)
+{
+    msyn_skeleton_place_kinematic(sk, sk->q_target, sk->qd_target, 0);
 }

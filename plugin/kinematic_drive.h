@@ -7,7 +7,9 @@
 // velocity qdot* + k (q* - q), k = 1/dt by default (dead-beat: the solver meets
 // the target at the end of the step; with the default unbounded servo_fmax the
 // motor is an equality row, which ODE solves faster than a bounded one).
-// The root's six DOF are kinematic together.
+// The root's six DOF are kinematic together. Kinematic bodies not jointed to a
+// dynamic one are disabled in ODE (skipped by dWorldStep); with lazy_kinematic
+// drive even skips posing them (msyn_skeleton_sync does it on demand).
 //
 // Each step: set targets for time t; msyn_skeleton_drive(sk, dt); add muscle
 // torques (msyn_apply); dWorldStep -- or msyn_skeleton_step for the last two.
@@ -26,6 +28,9 @@ void msyn_skeleton_set_target(msyn_skeleton *sk, int d, double q, double qd);
 void msyn_skeleton_set_targets(msyn_skeleton *sk, const double *q, const double *qd);
 /// Before dWorldStep: pose the kinematic bodies, set the servo motors for dt.
 void msyn_skeleton_drive(msyn_skeleton *sk, double dt);
+/// Pose every kinematic body at the current targets (needed before reading them
+/// when the skeleton was built with lazy_kinematic).
+void msyn_skeleton_sync(msyn_skeleton *sk);
 /// drive + dWorldStep; MSYN_EDIVERGED with a message naming the body if a state goes non-finite.
 int msyn_skeleton_step(msyn_skeleton *sk, double dt, char *err, size_t err_len);
 

@@ -86,7 +86,7 @@ void msyn_skeleton_destroy(msyn_skeleton *sk)
     free(sk->geom), free(sk->dof_name), free(sk->dof_body), free(sk->kinematic);
     free(sk->q_target), free(sk->qd_target), free(sk->node_parent), free(sk->node_dof);
     free(sk->node_segment), free(sk->node_kin), free(sk->node_ref), free(sk->node_anchor);
-    free(sk->node_order), free(sk->node_axis);
+    free(sk->node_order), free(sk->node_axis), free(sk->node_boundary);
     free(sk);
 }
 
@@ -121,17 +121,19 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
     sk->node_anchor = calloc((size_t)nn * 3, sizeof(double));
     sk->node_axis = calloc((size_t)nn * 3, sizeof(double));
     sk->node_order = calloc((size_t)nn, sizeof(int));
+    sk->node_boundary = calloc((size_t)nn, sizeof(int));
     if (def->space)
         sk->geom = calloc((size_t)nb, sizeof *sk->geom);
     if (!sk->spec || !sk->body || !sk->node_body || !sk->dof_joint || !sk->weld ||
         !sk->dof_name || !sk->dof_body || !sk->kinematic || !sk->q_target || !sk->qd_target ||
         !sk->node_parent || !sk->node_dof || !sk->node_segment || !sk->node_kin ||
-        !sk->node_ref || !sk->node_anchor || !sk->node_axis || !sk->node_order || (def->space && !sk->geom)) {
+        !sk->node_ref || !sk->node_anchor || !sk->node_axis || !sk->node_order || !sk->node_boundary || (def->space && !sk->geom)) {
         msyn_skeleton_destroy(sk);
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory"), NULL;
     }
     memcpy(sk->spec, def->bodies, sizeof *sk->spec * (size_t)nb);
     sk->servo_fmax = def->servo_fmax;
+    sk->lazy_kinematic = def->lazy_kinematic && !def->space; // geoms need every pose
     if (def->world) {
         sk->world = def->world;
     } else {
@@ -352,7 +354,8 @@ static void cross(const double a[3], const double b[3], double c[3])
 
 // Forward kinematics over the node tree in parents-first order; only_kin
 // restricts it to kinematic nodes (whose parents are kinematic too).
-static void place(msyn_skeleton *sk, const double *q, const double *qd, int only_kin)
+static void place(msyn_skeleton *sk, const double *q, const double *qd, int only_kin,
+                  int boundary_only)
 {
     int nn = sk->n_nodes;
     double stack[64 * 18], *buf = stack;
@@ -361,7 +364,7 @@ static void place(msyn_skeleton *sk, const double *q, const double *qd, int only
     double *rot = buf, *pos = buf + 9 * nn, *om = buf + 12 * nn, *vel = buf + 15 * nn;
     for (int oi = 0; oi < nn; oi++) {
         int i = sk->node_order[oi], p = sk->node_parent[i];
-        if (only_kin && !sk->node_kin[i])
+        if ((only_kin && !sk->node_kin[i]) || (boundary_only && sk->node_boundary[i] == 0))
             continue;
         const double *ref = sk->node_ref + 3 * i, *anc = sk->node_anchor + 3 * i;
         double *R = rot + 9 * i, *P = pos + 3 * i, *W = om + 3 * i, *V = vel + 3 * i;
@@ -411,9 +414,13 @@ static void place(msyn_skeleton *sk, const double *q, const double *qd, int only
                 V[k] = vel[3 * p + k] + cr[k] + c2[k];
             }
         }
+        if (boundary_only && sk->node_boundary[i] != 1)
+            continue; // an ancestor of a boundary body: needed for the FK only
         dBodyID body = sk->node_body[i];
-        dMatrix3 M = {R[0], R[1], R[2], 0, R[3], R[4], R[5], 0, R[6], R[7], R[8], 0};
-        dBodySetRotation(body, M);
+        double qu[4];
+        msyn_rot_to_quat(R, qu);
+        dQuaternion dq = {qu[0], qu[1], qu[2], qu[3]};
+        dBodySetQuaternion(body, dq);
         dBodySetPosition(body, P[0], P[1], P[2]);
         dBodySetLinearVel(body, V[0], V[1], V[2]);
         dBodySetAngularVel(body, W[0], W[1], W[2]);
@@ -424,10 +431,11 @@ static void place(msyn_skeleton *sk, const double *q, const double *qd, int only
 
 void msyn_skeleton_set_pose(msyn_skeleton *sk, const double *q, const double *qd)
 {
-    place(sk, q, qd, 0);
+    place(sk, q, qd, 0, 0);
 }
 
-void msyn_skeleton_place_kinematic(msyn_skeleton *sk, const double *q, const double *qd)
+void msyn_skeleton_place_kinematic(msyn_skeleton *sk, const double *q, const double *qd,
+                                   int boundary_only)
 {
-    place(sk, q, qd, 1);
+    place(sk, q, qd, 1, boundary_only);
 }

@@ -61,6 +61,8 @@ typedef struct msyn_skeleton_def {
     double link_fraction;   ///< each link body takes this share of its child's mass (0.01)
     double servo_fmax;      ///< torque cap of kinematic servos (N m); dInfinity (default) = exact velocity constraint
     double gravity;         ///< -z, used only for an owned world (9.81)
+    int lazy_kinematic;     ///< 1: drive poses only the kinematic bodies jointed to dynamic
+                            ///< ones (the rest on msyn_skeleton_sync); 0 (default): all, each step
 } msyn_skeleton_def;
 
 /// A built skeleton. Fields are read-only for users.
@@ -84,6 +86,9 @@ typedef struct msyn_skeleton {
     double *q_target, *qd_target; ///< n_dof targets (rad or m, rad/s or m/s)
     double servo_gain;      ///< 1/s; 0 = deadbeat 1/dt
     double servo_fmax;
+    int lazy_kinematic;     ///< as in the def
+    int *node_boundary;     ///< 1: kinematic node jointed to a dynamic one (always posed);
+                            ///< 2: a kinematic ancestor of one; 0: neither
     // Node tree (internal): parent node, incoming DOF (-1 weld/root), reference origin and anchor.
     int *node_parent, *node_dof, *node_segment, *node_kin, *node_order;
     double *node_ref, *node_anchor, *node_axis;
@@ -112,7 +117,9 @@ void msyn_skeleton_distal_end(const msyn_skeleton *sk, int b, double out[3]);
 double msyn_skeleton_total_mass(const msyn_skeleton *sk);
 /// Place every body at DOF values q (n_dof) and rates qd (NULL for zero).
 void msyn_skeleton_set_pose(msyn_skeleton *sk, const double *q, const double *qd);
-/// As set_pose, but only the bodies that are kinematic (their whole chain to the root).
-void msyn_skeleton_place_kinematic(msyn_skeleton *sk, const double *q, const double *qd);
+/// As set_pose, but only the bodies that are kinematic (their whole chain to the root);
+/// boundary_only: only those jointed to a dynamic body.
+void msyn_skeleton_place_kinematic(msyn_skeleton *sk, const double *q, const double *qd,
+                                   int boundary_only);
 
 #endif

@@ -63,6 +63,7 @@ int main(int argc, char **argv)
     printf("%-28s %14s %-6s %s\n", "figure", "median", "unit", "target");
     bench_muscle();
     bench_synergy();
+    bench_skeleton();
     if (json) {
         FILE *fp = fopen(json, "w");
         if (!fp) {

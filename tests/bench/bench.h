@@ -14,5 +14,6 @@ void bench_report(const char *name, double value, const char *unit, const char *
 /// Benchmark groups, one per file in tests/bench/.
 void bench_muscle(void);
 void bench_synergy(void);
+void bench_skeleton(void);
 
 #endif
