@@ -86,6 +86,43 @@ static char *dup(const char *s)
     return d ? strcpy(d, s) : NULL;
 }
 
+typedef struct named {
+    const char *name;
+    int index;
+} named;
+
+static int by_name(const void *a, const void *b)
+{
+    const named *x = a, *y = b;
+    int c = strcmp(x->name, y->name);
+    return c ? c : (x->index > y->index) - (x->index < y->index);
+}
+
+// Index of the first name equal to an earlier one, -1 if all differ, -2 out of memory.
+// Sorting keeps this O(n log n): a header may have many thousands of columns.
+static int first_repeat(char *const *names, int n)
+{
+    if (n < 32) {
+        for (int c = 1; c < n; c++)
+            for (int d = 0; d < c; d++)
+                if (!strcmp(names[d], names[c]))
+                    return c;
+        return -1;
+    }
+    named *v = malloc(sizeof(named) * (size_t)n);
+    int first = -1;
+    if (!v)
+        return -2;
+    for (int i = 0; i < n; i++)
+        v[i] = (named){names[i], i};
+    qsort(v, (size_t)n, sizeof v[0], by_name);
+    for (int i = 1; i < n; i++)
+        if (!strcmp(v[i].name, v[i - 1].name) && (first < 0 || v[i].index < first))
+            first = v[i].index;
+    free(v);
+    return first;
+}
+
 int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err, size_t n)
 {
     memset(t, 0, sizeof *t);
@@ -109,7 +146,8 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
         return msyn_fail(err, n, MSYN_EPARSE, "%s:1: header has no data column", path);
     }
     char **cells = malloc(sizeof(char *) * (size_t)ncell);
-    size_t cap = 1024;
+    // Rows grow by doubling; start small for wide tables so a long header alone allocates little.
+    size_t cap = ncell <= 64 ? 1024 : (size_t)(65536 / ncell) + 1;
     t->n_cols = ncell - off;
     t->names = calloc((size_t)t->n_cols, sizeof(char *));
     t->data = malloc(sizeof(double) * cap * (size_t)t->n_cols);
@@ -128,13 +166,20 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
             rc = msyn_fail(err, n, MSYN_EPARSE, "%s:1:%d: empty column name", path, c + off + 1);
             goto done;
         }
-        t->names[c] = dup(cells[c + off]);
-        for (int d = 0; d < c; d++)
-            if (strcmp(t->names[d], t->names[c]) == 0) {
-                rc = msyn_fail(err, n, MSYN_EPARSE, "%s:1:%d: column '%s' appears twice", path,
-                               c + off + 1, t->names[c]);
-                goto done;
-            }
+        if (!(t->names[c] = dup(cells[c + off]))) {
+            rc = msyn_fail(err, n, MSYN_ENOMEM, "%s: out of memory", path);
+            goto done;
+        }
+    }
+    int again = first_repeat(t->names, t->n_cols);
+    if (again == -2) {
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "%s: out of memory", path);
+        goto done;
+    }
+    if (again >= 0) {
+        rc = msyn_fail(err, n, MSYN_EPARSE, "%s:1:%d: column '%s' appears twice", path,
+                       again + off + 1, t->names[again]);
+        goto done;
     }
     for (line = next; line; line = next) {
         lineno++;

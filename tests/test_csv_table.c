@@ -115,6 +115,50 @@ static void failed_write_leaves_nothing(void **s)
     msyn_table_free(&t);
 }
 
+// Found by fuzzing: a header of many columns allocated rows for 1024 lines of it up
+// front (gigabytes for a few MB of commas) and compared every name with every other.
+static char *wide_text(int cols, const char *last)
+{
+    char *text = malloc((size_t)cols * 16);
+    assert_non_null(text);
+    size_t k = 0;
+    for (int c = 0; c < cols - 1; c++)
+        k += (size_t)sprintf(text + k, "%sc%d", c ? "," : "", c);
+    k += (size_t)sprintf(text + k, ",%s\n", last);
+    for (int c = 0; c < cols; c++)
+        k += (size_t)sprintf(text + k, "%s%d", c ? "," : "", c % 7);
+    sprintf(text + k, "\n");
+    return text;
+}
+
+static void wide_header(void **s)
+{
+    (void)s;
+    enum { COLS = 200000 };
+    msyn_table t;
+    char err[256], *text = wide_text(COLS, "last");
+    const char *p = write_file("wide.csv", text);
+    free(text);
+    assert_int_equal(msyn_table_read(p, 0, &t, err, sizeof err), 0);
+    assert_int_equal(t.n_cols, COLS);
+    assert_int_equal(t.n_rows, 1);
+    assert_true(t.data[COLS - 1] == (COLS - 1) % 7);
+    msyn_table_free(&t);
+    // A repeat far from its first use is still found, at the later column.
+    text = wide_text(COLS, "c5");
+    p = write_file("wide.csv", text);
+    free(text);
+    assert_int_equal(msyn_table_read(p, 0, &t, err, sizeof err), MSYN_EPARSE);
+    assert_non_null(strstr(err, "wide.csv:1:200000: column 'c5' appears twice"));
+    // Of several repeats the first (leftmost second use) is reported.
+    p = write_file("dup.csv", "a,b,c,d,e,f,g,h,i,j,k,l,m,n,o,p,q,r,s,t,u,v,w,x,y,z,"
+                              "a1,b1,c1,d1,e1,f1,g1,h1,q,b1,z\n"
+                              "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,"
+                              "0,0,0,0,0,0,0,0,0,0,0\n");
+    assert_int_equal(msyn_table_read(p, 0, &t, err, sizeof err), MSYN_EPARSE);
+    assert_non_null(strstr(err, "dup.csv:1:35: column 'q' appears twice"));
+}
+
 static int setup(void **s)
 {
     (void)s;
@@ -133,6 +177,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(round_trip), cmocka_unit_test(labels),
                                        cmocka_unit_test(malformed),
-                                       cmocka_unit_test(failed_write_leaves_nothing)};
+                                       cmocka_unit_test(failed_write_leaves_nothing),
+                                       cmocka_unit_test(wide_header)};
     return cmocka_run_group_tests(tests, setup, teardown);
 }
