@@ -195,7 +195,9 @@ static int parse_motion(cursor *c, msyn_bvh *b)
     b->frame_time = ft;
     if (b->n_channels == 0)
         return fail(c, "%s", "the hierarchy has no channels");
-    b->motion = malloc(sizeof(double) * (size_t)b->n_frames * (size_t)b->n_channels);
+    // Grow with the frames actually read: a lying Frames count must not allocate gigabytes.
+    int cap = (int)fmin(b->n_frames, fmax(1.0, 65536.0 / b->n_channels));
+    b->motion = malloc(sizeof(double) * (size_t)cap * (size_t)b->n_channels);
     if (!b->motion)
         return msyn_fail(c->err, c->n, MSYN_ENOMEM, "out of memory");
     // Move to the start of the line after "Frame Time:".
@@ -222,10 +224,18 @@ static int parse_motion(cursor *c, msyn_bvh *b)
             snprintf(msg, sizeof msg, "truncated motion: %d of %d frames", f, b->n_frames);
             return fail(c, "%s", msg);
         }
+        if (f == cap) {
+            cap = cap > b->n_frames / 2 ? b->n_frames : 2 * cap;
+            double *nm = realloc(b->motion, sizeof(double) * (size_t)cap * (size_t)b->n_channels);
+            if (!nm)
+                return msyn_fail(c->err, c->n, MSYN_ENOMEM, "out of memory");
+            b->motion = nm;
+        }
         double *row = b->motion + (size_t)f * b->n_channels;
         int k = 0;
         for (;;) {
-            while (*c->p == ' ' || *c->p == '\t' || *c->p == '\r')
+            // Any blank but the newline ('\f' or '\v' too: a token is never empty).
+            while (*c->p != '\n' && isspace((unsigned char)*c->p))
                 c->p++;
             if (!*c->p || *c->p == '\n')
                 break;
