@@ -3,9 +3,15 @@
 
 #include <complex.h>
 #include <lapacke.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+// glibc defines CMPLX only for GCC >= 4.7 by version number, which clang does not claim.
+#if !defined(CMPLX) && defined(__clang__)
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
 
 // The design follows scipy.signal.iirfilter step by step (buttap, prewarp,
 // lp2{lp,hp,bp}_zpk, bilinear_zpk, zpk2tf) so that the coefficients agree to
@@ -282,7 +288,8 @@ int msyn_emg_resample_count(int n, double fs_in, double fs_out)
     if (n < 1 || !(fs_in > 0) || !(fs_out > 0))
         return 0;
     // A hair of slack so exact ratios (2000 -> 100 Hz) keep their last sample.
-    return (int)floor((n - 1) * (fs_out / fs_in) + 1e-9) + 1;
+    double m = floor((n - 1) * (fs_out / fs_in) + 1e-9) + 1;
+    return m < INT_MAX ? (int)m : 0; // 0 also for a count an int cannot hold (or NaN)
 }
 
 int msyn_emg_resample(const double *x, int n, double fs_in, double fs_out, double *y)

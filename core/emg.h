@@ -48,7 +48,8 @@ int msyn_emg_envelope(const msyn_emg_def *d, const double *x, int n, double fs, 
 void msyn_rectify(double *x, int n);
 /// Divide x by mvc, or by max(x) when mvc <= 0; *scale gets the divisor. MSYN_EINVAL if it is not > 0.
 int msyn_emg_normalise(double *x, int n, double mvc, double *scale);
-/// Samples at rate fs_out covering a record of n samples at fs_in (first sample kept).
+/// Samples at rate fs_out covering a record of n samples at fs_in (first sample kept);
+/// 0 for bad arguments or a count beyond an int.
 int msyn_emg_resample_count(int n, double fs_in, double fs_out);
 /// Linear interpolation of x (n at fs_in) onto msyn_emg_resample_count(...) samples at fs_out.
 int msyn_emg_resample(const double *x, int n, double fs_in, double fs_out, double *y);

@@ -188,6 +188,9 @@ static void normalise_resample_concat(void **s)
     assert_int_equal(msyn_emg_resample(r, N, 2000, 100, o), 0);
     for (int j = 0; j < 101; j++)
         assert_true(fabs(o[j] - (3.0 + 2.0 * j / 100.0)) < 1e-12);
+    // found by fuzzing: a near-zero input rate once overflowed the int count (UB)
+    assert_int_equal(msyn_emg_resample_count(3, 1e-110, 100), 0);
+    assert_int_equal(msyn_emg_resample(r, 3, 1e-110, 100, o), MSYN_EINVAL);
     // upsampling 1000 -> 1500 Hz
     assert_int_equal(msyn_emg_resample_count(3, 1000, 1500), 4);
     assert_int_equal(msyn_emg_resample(r, 3, 1000, 1500, o), 0);
