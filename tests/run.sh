@@ -2,6 +2,10 @@
 # Run every test program given; print one closing line "tests: N passed, M failed".
 # A program counts its cmocka tests; the embed example and other plain programs
 # count as one test each (exit status 0 = passed).
+# Third-party leaks LeakSanitizer should not report (sanitizer builds), for every test
+# and the msyn processes the tests start.
+here=$(cd "$(dirname "$0")" && pwd)
+export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 passed=0 failed=0 bad=""
 for t in "$@"; do
   log=$(mktemp)

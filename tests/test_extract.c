@@ -24,14 +24,6 @@
 
 #define PYOMECA "models/data/pyomeca/markers_analogs_emg.csv"
 
-// PLplot's cairo driver leaves fontconfig's and libltdl's caches allocated at exit;
-// those are not ours. LeakSanitizer reads this hook (unused without the sanitizer).
-const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void)
-{
-    return "leak:libfontconfig.so\nleak:libltdl.so\n";
-}
-
 static char tmpdir[64];
 
 static const char *tmp(char *buf, const char *name)
