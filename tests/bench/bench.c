@@ -1,6 +1,7 @@
 // make bench: runs every group, prints a table, writes --json FILE.
 #include "bench.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,6 +31,8 @@ static int cmp(const void *a, const void *b)
 double bench_median(double (*fn)(void *), void *arg, int runs)
 {
     double v[64];
+    if (runs < 5) // issue 7: never fewer than 5 timed runs
+        runs = 5;
     if (runs > 64)
         runs = 64;
     fn(arg); // warm-up
@@ -51,6 +54,33 @@ void bench_report(const char *name, double value, const char *unit, const char *
     fflush(stdout);
 }
 
+// A JSON string literal (quotes, backslashes and control characters escaped).
+static void json_string(FILE *fp, const char *s)
+{
+    fputc('"', fp);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(fp, "\\%c", c);
+        else if (c < 0x20)
+            fprintf(fp, "\\u%04x", c);
+        else
+            fputc(c, fp);
+    }
+    fputc('"', fp);
+}
+
+static const char *compiler(void)
+{
+#if defined(__clang__)
+    return "clang " __clang_version__;
+#elif defined(__GNUC__)
+    return "gcc " __VERSION__;
+#else
+    return "unknown";
+#endif
+}
+
 int main(int argc, char **argv)
 {
     const char *json = NULL, *cflags = "";
@@ -65,16 +95,32 @@ int main(int argc, char **argv)
     bench_synergy();
     bench_skeleton();
     if (json) {
-        FILE *fp = fopen(json, "w");
+        // Written beside the final name, then renamed: a reader never sees half a file.
+        char tmp[4096];
+        snprintf(tmp, sizeof tmp, "%s.tmp%ld", json, (long)getpid());
+        FILE *fp = fopen(tmp, "w");
         if (!fp) {
-            perror(json);
+            perror(tmp);
             return 1;
         }
-        fprintf(fp, "{\n  \"cores\": %ld,\n  \"cflags\": \"%s\"", sysconf(_SC_NPROCESSORS_ONLN), cflags);
-        for (int i = 0; i < n_figures; i++)
-            fprintf(fp, ",\n  \"%s\": %.6g", figures[i].name, figures[i].value);
+        fprintf(fp, "{\n  \"cores\": %ld,\n  \"compiler\": ", sysconf(_SC_NPROCESSORS_ONLN));
+        json_string(fp, compiler());
+        fprintf(fp, ",\n  \"cflags\": ");
+        json_string(fp, cflags);
+        for (int i = 0; i < n_figures; i++) {
+            fprintf(fp, ",\n  ");
+            json_string(fp, figures[i].name);
+            if (isfinite(figures[i].value))
+                fprintf(fp, ": %.6g", figures[i].value);
+            else
+                fprintf(fp, ": null"); // JSON has no NaN or Inf
+        }
         fprintf(fp, "\n}\n");
-        fclose(fp);
+        if (ferror(fp) | (fclose(fp) != 0) || rename(tmp, json) != 0) {
+            perror(json);
+            remove(tmp);
+            return 1;
+        }
         printf("wrote %s\n", json);
     }
     return 0;
