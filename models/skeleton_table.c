@@ -33,8 +33,8 @@ const double msyn_skeleton_mass_fraction[MSYN_SKEL_BODIES] = {
     12.3 * NORM, 4.8 * NORM, 1.0 * NORM, 0.2 * NORM,
     12.3 * NORM, 4.8 * NORM, 1.0 * NORM, 0.2 * NORM};
 
-const char *const msyn_skeleton_flexion_dofs[3] = {"r_shoulder_flexion", "r_elbow_flexion",
-                                                   "r_wrist_flexion"};
+const char *const msyn_skeleton_flexion_dofs[4] = {"r_shoulder_flexion", "r_elbow_flexion",
+                                                   "r_wrist_flexion", NULL};
 
 msyn_skeleton_dims msyn_skeleton_dims_dumas(double stature)
 {

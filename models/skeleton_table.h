@@ -42,7 +42,8 @@ msyn_skeleton *msyn_skeleton_create_default(double stature, double mass, dWorldI
                                             char *err, size_t err_len);
 /// Mass fraction of each row (sums to 1).
 extern const double msyn_skeleton_mass_fraction[MSYN_SKEL_BODIES];
-/// Names of the three muscle-driven DOF: right shoulder, elbow and wrist flexion.
-extern const char *const msyn_skeleton_flexion_dofs[3];
+/// Names of the three muscle-driven DOF: right shoulder, elbow and wrist flexion,
+/// then NULL (so it can be passed to msyn_skeleton_set_all_kinematic_except).
+extern const char *const msyn_skeleton_flexion_dofs[4];
 
 #endif

@@ -20,7 +20,8 @@
 
 /// Mark DOF d kinematic (on != 0) or dynamic; a root DOF marks all six. 0 or MSYN_EINVAL.
 int msyn_skeleton_set_kinematic(msyn_skeleton *sk, int d, int on);
-/// Mark every DOF kinematic except the named ones (NULL-terminated list); 0 or MSYN_EINVAL.
+/// Mark every DOF kinematic except the named ones (a NULL-terminated list, or NULL
+/// for none); 0 or MSYN_EINVAL for an unknown name.
 int msyn_skeleton_set_all_kinematic_except(msyn_skeleton *sk, const char *const *dynamic_dofs);
 /// Target of DOF d: value (rad or m) and rate.
 void msyn_skeleton_set_target(msyn_skeleton *sk, int d, double q, double qd);
