@@ -250,8 +250,8 @@ void msyn_mocap_fit_dims(const msyn_mocap *m, msyn_skeleton_dims *d)
 
 void msyn_mocap_frame_dofs(const msyn_mocap *m, int f, const double *prev, double q[MSYN_SKEL_DOF])
 {
-    double pts[3 * MSYN_MAP_POINTS], Hb[9];
-    fk(m, f, pts, Hb);
+    double pts[3 * MSYN_MAP_POINTS];
+    fk(m, f, pts, NULL);
     memset(q, 0, sizeof(double) * MSYN_SKEL_DOF);
     // Root: the BVH root frame (rest: Y up, Z forward = ours z up, x forward).
     double Rp[9];
@@ -313,7 +313,6 @@ void msyn_mocap_frame_dofs(const msyn_mocap *m, int f, const double *prev, doubl
     msyn_rot_tmul(F, Hd, R);
     msyn_rot_tait_bryan(R, yxz, a); // Ry(-flex) Rx(-dev)
     q[RWR_FLEX] = -a[0], q[RWR_DEV] = -a[1];
-    (void)Hb;
 
     // Left arm: 2-DOF shoulder (direction only), elbow and wrist flexion.
     {
@@ -327,12 +326,11 @@ void msyn_mocap_frame_dofs(const msyn_mocap *m, int f, const double *prev, doubl
         q[LEL_FLEX] = angle_between(ul, fl);
         // Wrist: hand direction in the forearm's plane frame (forearm and the
         // shoulder's own y axis), sagittal angle relative to the forearm.
-        double A[9], B[9], Ry1[9], Rx1[9], Ry2[9], FL[9], t[9], hlc[3];
+        double A[9], B[9], Ry1[9], Rx1[9], Ry2[9], FL[9], hlc[3];
         msyn_rot_coord(0, q[LSH_ABD], Rx1), msyn_rot_coord(1, -q[LSH_FLEX], Ry1);
         msyn_rot_mul(T, Rx1, A), msyn_rot_mul(A, Ry1, B);
         msyn_rot_coord(1, -q[LEL_FLEX], Ry2);
         msyn_rot_mul(B, Ry2, FL);
-        (void)t;
         msyn_rot_tapply(FL, hl, hlc);
         q[LWR_FLEX] = atan2(hlc[0], -hlc[2]);
     }

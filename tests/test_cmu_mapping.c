@@ -270,6 +270,23 @@ static void cli(void **s)
     char *a2[] = {"bvh", bad, "--out", out, NULL};
     assert_int_equal(msyn_cmd_bvh(4, a2), MSYN_EXIT_BAD_INPUT);
     assert_false(exists(out));
+    // The five malformed cases of the issue, through the command: exit 2, no file.
+    static const char *const cases[5] = {
+        "MOTION\nFrames: 3\nFrame Time: 0.01\n1 2 3\n1 2 3\n",      // truncated motion
+        "MOTION\nFrames: 1\nFrame Time: 0.01\n1 2 3 4\n",           // wrong channel count
+        "MOTION\nFrames: 1\nFrame Time: 0.01\n1 2 x\n",             // non-numeric value
+        "MOTION\nFrames: 1\nFrame Time: 0\n1 2 3\n",                // zero frame time
+        NULL};                                                         // unknown rotation order
+    for (int k = 0; k < 5; k++) {
+        fp = fopen(bad, "w");
+        fprintf(fp, "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 %s Yrotation Zrotation\n}\n%s",
+                cases[k] ? "Xrotation" : "Qrotation",
+                cases[k] ? cases[k] : "MOTION\nFrames: 1\nFrame Time: 0.01\n1 2 3\n");
+        fclose(fp);
+        char *ak[] = {"bvh", bad, "--out", out, NULL};
+        assert_int_equal(msyn_cmd_bvh(4, ak), MSYN_EXIT_BAD_INPUT);
+        assert_false(exists(out));
+    }
     char *a3[] = {"bvh", BVH, NULL};
     assert_int_equal(msyn_cmd_bvh(2, a3), MSYN_EXIT_BAD_INPUT);
     char *a4[] = {"bvh", "--help", NULL};
