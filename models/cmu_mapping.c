@@ -440,7 +440,29 @@ int msyn_mocap_trajectory(const msyn_mocap *m, double from_s, double to_s, doubl
     for (int d = 0; d < MSYN_SKEL_DOF && !rc; d++) {
         for (int i = 0; i < nf; i++)
             col[i] = all[(size_t)i * MSYN_SKEL_DOF + d];
-        rc = msyn_resample_cubic(tin, col, nf, tout, ns, yo, dyo);
+        // A spline across a gimbal flip (shoulder abduction/rotation jumping by
+        // ~180 deg in one frame) would ring for several frames: fit each
+        // continuous piece on its own and hold its end value up to the flip.
+        int a = 0, o = 0;
+        while (!rc && a < nf) {
+            int b = a + 1;
+            while (b < nf && fabs(col[b] - col[b - 1]) < M_PI / 2)
+                b++;
+            int o_end = o;
+            double t_next = b < nf ? tin[b] : INFINITY;
+            while (o_end < ns && tout[o_end] < t_next)
+                o_end++;
+            if (o_end > o) {
+                if (b - a >= 2) {
+                    rc = msyn_resample_cubic(tin + a, col + a, b - a, tout + o, o_end - o, yo + o,
+                                             dyo + o);
+                } else {
+                    for (int i = o; i < o_end; i++)
+                        yo[i] = col[a], dyo[i] = 0;
+                }
+            }
+            o = o_end, a = b;
+        }
         for (int i = 0; i < ns && !rc; i++) {
             out->q[(size_t)i * MSYN_SKEL_DOF + d] = yo[i];
             out->qd[(size_t)i * MSYN_SKEL_DOF + d] = dyo[i];
