@@ -323,12 +323,14 @@ void msyn_mocap_frame_dofs(const msyn_mocap *m, int f, const double *prev, doubl
         msyn_rot_tapply(T, ul, x), unit(x);
         q[LSH_FLEX] = asin(fmax(-1, fmin(1, x[0])));
         q[LSH_ABD] = atan2(x[1], -x[2]);
-        q[LEL_FLEX] = angle_between(ul, fl);
-        // Wrist: hand direction in the forearm's plane frame (forearm and the
-        // shoulder's own y axis), sagittal angle relative to the forearm.
-        double A[9], B[9], Ry1[9], Rx1[9], Ry2[9], FL[9], hlc[3];
+        // Without humeral rotation the elbow's plane is fixed by the two shoulder
+        // angles: elbow flexion is the forearm's angle projected on that plane
+        // (closest wrist), wrist flexion likewise in the forearm's frame.
+        double A[9], B[9], Ry1[9], Rx1[9], Ry2[9], FL[9], hlc[3], flc[3];
         msyn_rot_coord(0, q[LSH_ABD], Rx1), msyn_rot_coord(1, -q[LSH_FLEX], Ry1);
         msyn_rot_mul(T, Rx1, A), msyn_rot_mul(A, Ry1, B);
+        msyn_rot_tapply(B, fl, flc);
+        q[LEL_FLEX] = atan2(flc[0], -flc[2]);
         msyn_rot_coord(1, -q[LEL_FLEX], Ry2);
         msyn_rot_mul(B, Ry2, FL);
         msyn_rot_tapply(FL, hl, hlc);
