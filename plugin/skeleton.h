@@ -6,7 +6,10 @@
 // to any of them. Welds are ODE fixed joints. The root is a free body (6 DOF:
 // translation of its joint centre, then yaw z, pitch y, roll x: R = Rz Ry Rx).
 // Anchors and axes are set in the reference pose, so zero angles are the
-// reference pose. World z is up, x forward, y left.
+// reference pose. World z is up, x forward, y left. Each link body takes
+// link_fraction of its segment's mass (at the joint centre), so the total mass
+// is the table's. node_body (n_nodes: segments, then links) is the body list
+// for msyn_snapshot_create.
 //
 // Each DOF is dynamic or kinematic (plugin/kinematic_drive.h). Bodies whose
 // every DOF up to the root is kinematic become ODE kinematic bodies whose pose
