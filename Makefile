@@ -5,6 +5,8 @@
 #   make bench        benchmarks, figures in build/bench.json
 #   make install PREFIX=/usr/local
 #   make SANITIZE=1 test   the same tests under ASan + UBSan (objects in build/san/)
+#   make fuzz         libFuzzer harnesses (clang, ASan + UBSan), FUZZ_SECONDS each
+#   make valgrind     msyn demo and msyn simulate under valgrind --leak-check=full
 #   make clean
 # Missing Debian packages are installed by the targets themselves when run as
 # root, otherwise the exact apt-get command is printed and make stops.
@@ -23,6 +25,13 @@ SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-r
 endif
 
 CC       ?= cc
+# Fuzzing (make fuzz sets FUZZ=1): clang, library instrumented for libFuzzer.
+ifeq ($(FUZZ),1)
+BUILD    := build/fuzz
+CC       := clang
+SANFLAGS := -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer \
+            -fno-sanitize-recover=undefined
+endif
 OPT      ?= -O2
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Werror=implicit-function-declaration
 CFLAGS   += $(OPT) -g -fPIC $(WARN) -D_DEFAULT_SOURCE $(SANFLAGS) \
@@ -41,7 +50,7 @@ CLI_LIB_OBJ := $(filter-out $(BUILD)/obj/demos/msyn.o,$(CLI_OBJ))
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH    := $(BUILD)/bench/bench
 
-.PHONY: all deps test demo bench install clean data
+.PHONY: all deps test demo bench install clean data fuzz fuzz-run valgrind
 .SECONDARY: # keep test objects between runs
 all: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
 
@@ -118,6 +127,56 @@ $(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a
 
 bench: $(BENCH)
 	$(BENCH) --json $(BUILD)/bench.json --cflags "$(OPT) $(SANFLAGS)"
+
+# --- fuzzing and valgrind -------------------------------------------------
+# Tools only these targets need are checked (and installed as root) here, the
+# same way as the build's packages, so the default build does not need them.
+# $(call need_pkgs,PKG ...)
+need_pkgs = missing=""; for p in $(1); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "msyn: installing Debian packages:$$missing"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
+	  else \
+	    echo "msyn: missing Debian packages. Run:"; \
+	    echo "  sudo apt-get install -y$$missing"; exit 1; \
+	  fi; \
+	fi
+
+FUZZ_SECONDS ?= 30
+FUZZ_NAMES   := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_BINS    := $(FUZZ_NAMES:%=build/fuzz/bin/fuzz_%)
+
+# Each harness runs FUZZ_SECONDS on its seeds (tests/fuzz/corpus/NAME, read only)
+# plus what it found before (build/fuzz/corpus/NAME); a crash, sanitizer report,
+# leak or hang (> 10 s on one input) stops make with the input in build/fuzz/artifacts/.
+fuzz:
+	@$(call need_pkgs,clang libclang-rt-dev)
+	@$(MAKE) --no-print-directory FUZZ=1 fuzz-run
+
+fuzz-run: $(FUZZ_BINS)
+	@for f in $(FUZZ_NAMES); do \
+	  mkdir -p build/fuzz/corpus/$$f build/fuzz/artifacts; \
+	  echo "  FUZZ    $$f ($(FUZZ_SECONDS) s)"; \
+	  build/fuzz/bin/fuzz_$$f -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	    -print_final_stats=1 -artifact_prefix=build/fuzz/artifacts/$$f- \
+	    build/fuzz/corpus/$$f tests/fuzz/corpus/$$f > build/fuzz/$$f.log 2>&1 \
+	    || { tail -n 60 build/fuzz/$$f.log; echo "fuzz: $$f failed (log build/fuzz/$$f.log)"; exit 1; }; \
+	  grep -E '^stat::number_of_executed_units|^stat::peak_rss_mb' build/fuzz/$$f.log | tr '\n' ' '; echo; \
+	done
+
+build/fuzz/bin/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(BUILD)/libmsyn.a | $(BUILD)/flags.mk
+	@mkdir -p $(dir $@)
+	@echo "  LD      $@"
+	@$(CC) $(CFLAGS) $(PKG_CFLAGS) -Itests/fuzz -fsanitize=fuzzer -o $@ $< $(BUILD)/libmsyn.a \
+	  $(LDFLAGS) $(PKG_LIBS)
+
+valgrind: $(BUILD)/msyn
+	@$(call need_pkgs,valgrind)
+	@MSYN=$(BUILD)/msyn sh tests/valgrind.sh
 
 # --- install --------------------------------------------------------------
 install: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
