@@ -14,6 +14,7 @@ static const struct {
     {"replay", msyn_cmd_replay, "kinematic replay of a BVH on the skeleton, contact sheet PNG"},
     {"extract", msyn_cmd_extract, "EMG chain + NMF -> W, C, VAF, figures"},
     {"simulate", msyn_cmd_simulate, "forward simulation from activations, excitations or synergies"},
+    {"pipeline", msyn_cmd_pipeline, "extract -> replay -> calibrate -> adapt on your target and EMG/synergies"},
     {"twin", msyn_cmd_twin, "generate a recorded-twin data set with known truth"},
 };
 

@@ -142,6 +142,18 @@ void msyn_model_destroy(msyn_model *m)
     free(m);
 }
 
+int msyn_model_set_params(msyn_model *m, int i, const msyn_mt_params *p, char *err, size_t n)
+{
+    if (i < 0 || i >= m->n_muscles)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle index %d out of range", i);
+    int rc = msyn_mt_params_check(p, m->name[i], err, n);
+    if (rc)
+        return rc;
+    m->params[i] = *p;
+    m->params[i].tables = &m->tables;
+    return 0;
+}
+
 int msyn_model_find_muscle(const msyn_model *m, const char *name)
 {
     for (int i = 0; name && i < m->n_muscles; i++)

@@ -94,6 +94,10 @@ msyn_model_def msyn_default_model_def(void);
 msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_len);
 /// Free a model (the host's joints are untouched).
 void msyn_model_destroy(msyn_model *model);
+/// Replace muscle i's parameters (a calibrator's move; joint and name stay).
+/// Validated like creation; 0 or MSYN_EINVAL with a message.
+int msyn_model_set_params(msyn_model *model, int i, const msyn_mt_params *p, char *err,
+                          size_t err_len);
 /// Index of the muscle with this name, or -1.
 int msyn_model_find_muscle(const msyn_model *model, const char *name);
 

@@ -219,7 +219,7 @@ int msyn_param_set_read(const char *path, msyn_param_set *ps, char *err, size_t 
     return rc;
 }
 
-int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, size_t n)
+static json_object *to_json(const msyn_param_set *ps)
 {
     json_object *root = json_object_new_object(), *act = json_object_new_object();
     json_object *arr = json_object_new_array();
@@ -245,14 +245,33 @@ int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, 
         json_object_array_add(arr, m);
     }
     json_object_object_add(root, "muscles", arr);
+    return root;
+}
+
+char *msyn_param_set_to_json(const msyn_param_set *ps)
+{
+    json_object *root = to_json(ps);
+    const char *txt = json_object_to_json_string_ext(root, JSON_C_TO_STRING_PRETTY |
+                                                               JSON_C_TO_STRING_SPACED);
+    char *out = txt ? malloc(strlen(txt) + 1) : NULL;
+    if (out)
+        strcpy(out, txt);
+    json_object_put(root);
+    return out;
+}
+
+int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, size_t n)
+{
+    char *txt = msyn_param_set_to_json(ps);
+    if (!txt)
+        return msyn_fail(err, n, MSYN_ENOMEM, "%s: out of memory", path);
     msyn_atomic_file f;
     int rc = msyn_atomic_open(&f, path, err, n);
     if (!rc) {
-        fprintf(f.fp, "%s\n", json_object_to_json_string_ext(root, JSON_C_TO_STRING_PRETTY |
-                                                                     JSON_C_TO_STRING_SPACED));
+        fprintf(f.fp, "%s\n", txt);
         rc = msyn_atomic_commit(&f, err, n);
     }
-    json_object_put(root);
+    free(txt);
     return rc;
 }
 

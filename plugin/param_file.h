@@ -31,6 +31,8 @@ int msyn_param_set_add(msyn_param_set *ps, const msyn_muscle_def *def, const cha
 void msyn_param_set_copy(msyn_param_set *dst, const msyn_param_set *src);
 /// Read a parameter file; 0 or MSYN_EIO/MSYN_EPARSE/MSYN_EINVAL with "FILE: ..." in err.
 int msyn_param_set_read(const char *path, msyn_param_set *ps, char *err, size_t err_len);
+/// The file's JSON text (malloc'd, free it), e.g. to embed in a report; NULL if out of memory.
+char *msyn_param_set_to_json(const msyn_param_set *ps);
 /// Write a parameter file (temporary file, then rename).
 int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, size_t err_len);
 /// Bind each muscle's joint name to one of n hinges named names[k].

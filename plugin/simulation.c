@@ -6,8 +6,10 @@
 void msyn_signal_at(const msyn_signal *s, double t, double *out, int *cursor)
 {
     int n = s->n_samples, c = s->n_channels, k = *cursor;
-    if (k < 0 || k >= n || s->time[k] > t)
+    if (k < 0 || k >= n)
         k = 0;
+    while (k > 0 && s->time[k] > t) // walk from the last position: O(1) for steady t
+        k--;
     while (k + 1 < n && s->time[k + 1] <= t)
         k++;
     *cursor = k;

@@ -1,0 +1,130 @@
+// msyn pipeline: extract -> replay -> calibrate -> adapt on your target and EMG/synergies.
+#include "cli.h"
+#include "pipeline_job.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <string.h>
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: msyn pipeline --target T.csv (--emg E.csv [--channels CH=m1,...] |\n"
+            "                     --synergies W.csv --coeffs C.csv) [--kinematics K.csv | --bvh F.bvh]\n"
+            "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
+            "                     [--params P.json] [--synergy-count N] --out DIR [--report FILE.json]\n\n"
+            "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
+            "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
+            "per-interval C(t) adaptation (eq. 13); r2 and RMSE per DOF at each stage.\n"
+            "  --target T.csv      time_s, shoulder/elbow/wrist_flexion_deg, uniformly sampled; its\n"
+            "                      period is the control interval\n"
+            "  --emg E.csv         raw EMG (>= 1 kHz): EMG chain + NMF (N by VAF 0.90, or\n"
+            "                      --synergy-count), throws found in C(t) and averaged, stretched to\n"
+            "                      the target\n"
+            "  --channels LIST     which channel feeds each model muscle, e.g.\n"
+            "                      DeltA=m1,DeltP=m2,Bic=m3,TrpLg=m4,WrstF=m5,WrstE=m6 (the default when\n"
+            "                      the EMG has no columns m1..m6)\n"
+            "  --synergies W.csv   given W (rows m1..m6) with --coeffs C.csv (time_s, c1..cN),\n"
+            "                      stretched onto the target window\n"
+            "  --kinematics K.csv  the other DOF (columns <dof>_deg, root_t?_m) covering the target\n"
+            "  --bvh F.bvh         or: follow every other DOF of this CMU BVH (target time 0 = frame 1)\n"
+            "  --from S, --to S    window of the target (s)\n"
+            "  --mode joint        calibrate the three DOF together (default); per-dof: one at a\n"
+            "                      time, the others following the target (the paper)\n"
+            "  --adapt penalised   activation dynamics in the loop, penalties on ||c - c_init|| and\n"
+            "                      effort (default); dynamics: without penalties; paper: activations,\n"
+            "                      no penalties, then the discrete activation filter (eqs. 14-17)\n"
+            "  --params P.json     initial muscle parameters (default: the six defaults)\n"
+            "  --out DIR           report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv,\n"
+            "                      params_calibrated.json, angles_<stage>.png, coefficients.png,\n"
+            "                      synergies.png\n"
+            "  --report FILE.json  the report elsewhere\n");
+}
+
+int msyn_cmd_pipeline(int argc, char **argv)
+{
+    msyn_job job = msyn_default_job("pipeline");
+    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT };
+    static const struct option opts[] = {
+        {"target", required_argument, 0, 't'},     {"emg", required_argument, 0, 'e'},
+        {"channels", required_argument, 0, O_CHANNELS}, {"synergies", required_argument, 0, 'w'},
+        {"coeffs", required_argument, 0, 'c'},     {"kinematics", required_argument, 0, 'k'},
+        {"bvh", required_argument, 0, 'b'},        {"from", required_argument, 0, 'f'},
+        {"to", required_argument, 0, 'T'},         {"mode", required_argument, 0, 'm'},
+        {"adapt", required_argument, 0, O_ADAPT},  {"params", required_argument, 0, 'p'},
+        {"synergy-count", required_argument, 0, O_COUNT}, {"out", required_argument, 0, 'o'},
+        {"report", required_argument, 0, 'r'},     {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
+    optind = 1;
+    long v;
+    for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        switch (c) {
+        case 't': job.target = optarg; break;
+        case 'e': job.emg = optarg; break;
+        case O_CHANNELS: job.channels = optarg; break;
+        case 'w': job.synergies = optarg; break;
+        case 'c': job.coeffs = optarg; break;
+        case 'k': job.kinematics = optarg; break;
+        case 'b': job.bvh = optarg; break;
+        case 'p': job.params = optarg; break;
+        case 'o': job.out = optarg; break;
+        case 'r': job.report = optarg; break;
+        case 'f':
+            if (msyn_cli_double("pipeline", "from", optarg, &job.from))
+                return MSYN_EXIT_BAD_INPUT;
+            break;
+        case 'T':
+            if (msyn_cli_double("pipeline", "to", optarg, &job.to))
+                return MSYN_EXIT_BAD_INPUT;
+            break;
+        case O_COUNT:
+            if (msyn_cli_int("pipeline", "synergy-count", optarg, 1, 32, &v))
+                return MSYN_EXIT_BAD_INPUT;
+            job.n_synergies = (int)v;
+            break;
+        case 'm':
+            if (!strcmp(optarg, "joint"))
+                job.options.calibrate.mode = MSYN_CALIBRATE_JOINT;
+            else if (!strcmp(optarg, "per-dof"))
+                job.options.calibrate.mode = MSYN_CALIBRATE_PER_DOF;
+
+            else {
+                fprintf(stderr, "msyn pipeline: --mode: '%s' is not joint or per-dof\n", optarg);
+                return MSYN_EXIT_BAD_INPUT;
+            }
+            break;
+        case O_ADAPT:
+            if (msyn_job_set_adapt(&job, optarg)) {
+                fprintf(stderr, "msyn pipeline: --adapt: '%s' is not penalised, dynamics or paper\n",
+                        optarg);
+                return MSYN_EXIT_BAD_INPUT;
+            }
+            break;
+        case 'h': help(stdout); return MSYN_EXIT_OK;
+        default: help(stderr); return MSYN_EXIT_BAD_INPUT;
+        }
+    }
+    const char *bad = NULL;
+    if (optind < argc)
+        bad = "unexpected argument";
+    else if (!job.target)
+        bad = "--target is required";
+    else if (!job.out)
+        bad = "--out is required";
+    else if (!!job.emg + !!(job.synergies || job.coeffs) != 1)
+        bad = "give --emg, or --synergies with --coeffs";
+    else if (!!job.synergies != !!job.coeffs)
+        bad = "--synergies and --coeffs go together";
+    else if (job.kinematics && job.bvh)
+        bad = "give --kinematics or --bvh, not both";
+    else if (job.channels && !job.emg)
+        bad = "--channels maps EMG channels: it needs --emg";
+    else if (job.to >= 0 && !(job.to > job.from))
+        bad = "--to must be after --from";
+    if (bad) {
+        fprintf(stderr, "msyn pipeline: %s%s%s\n", bad, optind < argc ? ": " : "",
+                optind < argc ? argv[optind] : "");
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    return msyn_job_run(&job);
+}

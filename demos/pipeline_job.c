@@ -1,0 +1,795 @@
+#include "pipeline_job.h"
+#include "arm_muscles.h"
+#include "atomic_write.h"
+#include "cli.h"
+#include "cmu_mapping.h"
+#include "csv_table.h"
+#include "plot.h"
+#include "resample.h"
+#include "skeleton_table.h"
+#include "synergy_extract.h"
+#include "synergy_set.h"
+#include "throw_align.h"
+#include "twin.h"
+
+#include <json.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+enum { MUSCLES = MSYN_ARM_MUSCLES };
+static const double sim_dt = 0.001;
+
+msyn_job msyn_default_job(const char *cmd)
+{
+    msyn_job j = {.cmd = cmd, .to = -1.0, .options = msyn_default_pipeline_options(),
+                  .adapt_name = "penalised", .n_synergies = 5};
+    return j;
+}
+
+int msyn_job_set_adapt(msyn_job *job, const char *name)
+{
+    msyn_pipeline_options d = msyn_default_pipeline_options();
+    if (!strcmp(name, "penalised")) {
+        job->options.adapt = d.adapt;
+    } else if (!strcmp(name, "dynamics")) {
+        job->options.adapt = d.adapt;
+        job->options.adapt.w_init = job->options.adapt.w_effort = 0.0;
+    } else if (!strcmp(name, "paper")) {
+        job->options.adapt = msyn_default_adapt_options();
+    } else {
+        return -1;
+    }
+    job->adapt_name = name;
+    return 0;
+}
+
+// Everything loaded, owned by the job run.
+typedef struct inputs {
+    int n_target;
+    double *t, *q;               // target times (s, from 0) and angles (rad)
+    double t_offset;             // target time of the first sample in the file
+    msyn_skeleton *sk;
+    int flex[3];
+    double *kq, *kqd, *kt;       // kinematics at the simulation rate: n_k x n_dof
+    int n_k;
+    msyn_signal kin, kin_rate;
+    double *W;                   // MUSCLES x N
+    double *C_init;              // n_target x N
+    int N;
+    msyn_nmf_result nmf;         // the extraction (EMG path)
+    msyn_synergy_set given;      // the given synergies (W/C path)
+    char **w_names;              // W's row names for the figure
+    int w_rows;
+    double *W_all;               // every extracted row (w_rows x N)
+    int throws_found;
+    double extract_seconds, vaf;
+    msyn_param_set params;
+} inputs;
+
+static void free_inputs(inputs *in)
+{
+    free(in->t), free(in->q), free(in->kq), free(in->kqd), free(in->kt);
+    free(in->W), free(in->C_init), free(in->W_all), free(in->w_names);
+    msyn_nmf_free(&in->nmf);
+    msyn_synergy_set_free(&in->given);
+    msyn_skeleton_destroy(in->sk);
+}
+
+static int bad(const msyn_job *job, const char *msg)
+{
+    fprintf(stderr, "msyn %s: %s\n", job->cmd, msg);
+    return MSYN_EXIT_BAD_INPUT;
+}
+
+// Target: the design's trajectory CSV, uniformly sampled, cut to [from, to].
+static int load_target(const msyn_job *job, inputs *in)
+{
+    char err[512];
+    msyn_table t;
+    if (msyn_table_read(job->target, 0, &t, err, sizeof err) ||
+        msyn_table_check_time(&t, job->target, 2, err, sizeof err)) {
+        msyn_table_free(&t);
+        return bad(job, err);
+    }
+    static const char *const cols[3] = {"shoulder_flexion_deg", "elbow_flexion_deg",
+                                        "wrist_flexion_deg"};
+    int c[3];
+    for (int j = 0; j < 3; j++)
+        if ((c[j] = msyn_table_column(&t, cols[j])) < 0) {
+            snprintf(err, sizeof err, "%s:1: no column '%s'", job->target, cols[j]);
+            msyn_table_free(&t);
+            return bad(job, err);
+        }
+    double dt = t.data[t.n_cols] - t.data[0];
+    for (int r = 1; r < t.n_rows; r++) {
+        double step = t.data[(size_t)r * (size_t)t.n_cols] - t.data[(size_t)(r - 1) * (size_t)t.n_cols];
+        if (fabs(step - dt) > 1e-6 * dt + 1e-9) {
+            snprintf(err, sizeof err,
+                     "%s:%d:1 (time_s): sampling is not uniform (step %g s, the first is %g s)",
+                     job->target, msyn_table_line(&t, r), step, dt);
+            msyn_table_free(&t);
+            return bad(job, err);
+        }
+    }
+    double period_ms = dt * 1e3;
+    if (fabs(period_ms - lround(period_ms)) > 1e-6 * period_ms) {
+        snprintf(err, sizeof err, "%s: the sampling period %g s is not a whole number of ms",
+                 job->target, dt);
+        msyn_table_free(&t);
+        return bad(job, err);
+    }
+    int r0 = 0, r1 = t.n_rows;
+    while (r0 < t.n_rows && t.data[(size_t)r0 * (size_t)t.n_cols] < job->from - 1e-9)
+        r0++;
+    if (job->to >= 0)
+        while (r1 > r0 && t.data[(size_t)(r1 - 1) * (size_t)t.n_cols] > job->to + 1e-9)
+            r1--;
+    in->n_target = r1 - r0;
+    if (in->n_target < 3) {
+        snprintf(err, sizeof err,
+                 "%s: %d samples in the window, shorter than two control intervals (3 samples)",
+                 job->target, in->n_target);
+        msyn_table_free(&t);
+        return bad(job, err);
+    }
+    in->t = malloc(sizeof(double) * (size_t)in->n_target);
+    in->q = malloc(sizeof(double) * 3 * (size_t)in->n_target);
+    in->t_offset = t.data[(size_t)r0 * (size_t)t.n_cols];
+    for (int r = r0; r < r1; r++) {
+        const double *row = t.data + (size_t)r * (size_t)t.n_cols;
+        in->t[r - r0] = (r - r0) * dt;
+        for (int j = 0; j < 3; j++)
+            in->q[3 * (r - r0) + j] = row[c[j]] * M_PI / 180.0;
+    }
+    msyn_table_free(&t);
+    return 0;
+}
+
+// Kinematics at the simulation rate from samples (n x n_dof at times ts, which
+// must cover the target window), by a cubic spline with exact rates.
+static int spline_kinematics(inputs *in, const double *ts, const double *vals, int n)
+{
+    int nd = in->sk->n_dof;
+    double span = in->t[in->n_target - 1];
+    in->n_k = (int)lround(span / sim_dt) + 1;
+    in->kt = malloc(sizeof(double) * (size_t)in->n_k);
+    in->kq = malloc(sizeof(double) * (size_t)in->n_k * (size_t)nd);
+    in->kqd = malloc(sizeof(double) * (size_t)in->n_k * (size_t)nd);
+    double *col = malloc(sizeof(double) * (size_t)n), *y = malloc(sizeof(double) * (size_t)in->n_k);
+    double *dy = malloc(sizeof(double) * (size_t)in->n_k);
+    int rc = !in->kt || !in->kq || !in->kqd || !col || !y || !dy ? MSYN_ENOMEM : 0;
+    for (int s = 0; !rc && s < in->n_k; s++)
+        in->kt[s] = s * sim_dt;
+    for (int d = 0; !rc && d < nd; d++) {
+        for (int i = 0; i < n; i++)
+            col[i] = vals[(size_t)i * (size_t)nd + (size_t)d];
+        rc = msyn_resample_cubic(ts, col, n, in->kt, in->n_k, y, dy);
+        for (int s = 0; s < in->n_k; s++) {
+            in->kq[(size_t)s * (size_t)nd + (size_t)d] = y[s];
+            in->kqd[(size_t)s * (size_t)nd + (size_t)d] = dy[s];
+        }
+    }
+    free(col), free(y), free(dy);
+    in->kin = (msyn_signal){.n_samples = in->n_k, .n_channels = nd, .time = in->kt, .value = in->kq};
+    in->kin_rate = (msyn_signal){.n_samples = in->n_k, .n_channels = nd, .time = in->kt, .value = in->kqd};
+    return rc;
+}
+
+// Kinematics CSV: time_s and columns named <dof>_deg (or _m for root translations).
+static int load_kinematics_csv(const msyn_job *job, inputs *in)
+{
+    char err[512];
+    msyn_table t;
+    if (msyn_table_read(job->kinematics, 0, &t, err, sizeof err) ||
+        msyn_table_check_time(&t, job->kinematics, 2, err, sizeof err)) {
+        msyn_table_free(&t);
+        return bad(job, err);
+    }
+    int nd = in->sk->n_dof, *dof = malloc(sizeof(int) * (size_t)t.n_cols);
+    double *scale = malloc(sizeof(double) * (size_t)t.n_cols);
+    for (int c = 1; c < t.n_cols; c++) {
+        char name[96];
+        snprintf(name, sizeof name, "%s", t.names[c]);
+        char *u = strrchr(name, '_');
+        int is_m = u && !strcmp(u, "_m"), is_deg = u && !strcmp(u, "_deg");
+        if (u && (is_m || is_deg))
+            *u = '\0';
+        dof[c] = is_m || is_deg ? msyn_skeleton_find_dof(in->sk, name) : -1;
+        if (dof[c] < 0 || (is_m && dof[c] >= 3) || (is_deg && dof[c] < 3)) {
+            snprintf(err, sizeof err,
+                     "%s:1:%d: column '%s' names no DOF of the skeleton (<dof>_deg, root_t?_m)",
+                     job->kinematics, c + 1, t.names[c]);
+            free(dof), free(scale), msyn_table_free(&t);
+            return bad(job, err);
+        }
+        scale[c] = is_m ? 1.0 : M_PI / 180.0;
+    }
+    double t0 = in->t_offset, t1 = in->t_offset + in->t[in->n_target - 1];
+    if (t.data[0] > t0 + 1e-9 || t.data[(size_t)(t.n_rows - 1) * (size_t)t.n_cols] < t1 - 1e-9) {
+        snprintf(err, sizeof err, "%s: its times %g..%g s do not cover the target's %g..%g s",
+                 job->kinematics, t.data[0], t.data[(size_t)(t.n_rows - 1) * (size_t)t.n_cols], t0, t1);
+        free(dof), free(scale), msyn_table_free(&t);
+        return bad(job, err);
+    }
+    double *ts = malloc(sizeof(double) * (size_t)t.n_rows);
+    double *vals = calloc((size_t)t.n_rows * (size_t)nd, sizeof(double));
+    for (int r = 0; r < t.n_rows; r++) {
+        ts[r] = t.data[(size_t)r * (size_t)t.n_cols] - t0;
+        for (int c = 1; c < t.n_cols; c++)
+            vals[(size_t)r * (size_t)nd + (size_t)dof[c]] =
+                t.data[(size_t)r * (size_t)t.n_cols + (size_t)c] * scale[c];
+    }
+    int rc = spline_kinematics(in, ts, vals, t.n_rows);
+    free(ts), free(vals), free(dof), free(scale), msyn_table_free(&t);
+    return rc ? MSYN_EXIT_INTERNAL : 0;
+}
+
+// BVH: every DOF by the CMU mapping, frames covering the target window.
+static int load_kinematics_bvh(const msyn_job *job, inputs *in)
+{
+    char err[512];
+    msyn_bvh bvh;
+    if (msyn_bvh_read(job->bvh, &bvh, err, sizeof err))
+        return bad(job, err);
+    msyn_mocap mc;
+    if (msyn_mocap_init(&mc, &bvh, &msyn_cmu_map, err, sizeof err)) {
+        msyn_bvh_free(&bvh);
+        return bad(job, err);
+    }
+    // target time 0 is BVH frame 1 (frame 0 is CMU's T-pose), as `msyn bvh` writes it
+    double t0 = in->t_offset, t1 = t0 + in->t[in->n_target - 1], ft = bvh.frame_time;
+    int f0 = 1 + (int)floor(t0 / ft) - 2, f1 = 1 + (int)ceil(t1 / ft) + 3;
+    if (f0 < 1)
+        f0 = 1;
+    if (f1 > bvh.n_frames)
+        f1 = bvh.n_frames;
+    if ((f0 - 1) * ft > t0 + 1e-9 || (f1 - 2) * ft < t1 - 1e-9) {
+        snprintf(err, sizeof err, "%s: %d frames (%g s) do not cover the target's %g..%g s", job->bvh,
+                 bvh.n_frames, (bvh.n_frames - 1) * ft, t0, t1);
+        msyn_bvh_free(&bvh);
+        return bad(job, err);
+    }
+    int nf = f1 - f0;
+    double *q = malloc(sizeof(double) * (size_t)nf * MSYN_SKEL_DOF);
+    double *ts = malloc(sizeof(double) * (size_t)nf);
+    msyn_mocap_dofs(&mc, f0, f1, q);
+    for (int f = 0; f < nf; f++)
+        ts[f] = (f0 + f - 1) * ft - t0;
+    int rc = spline_kinematics(in, ts, q, nf);
+    free(q), free(ts);
+    msyn_bvh_free(&bvh);
+    return rc ? MSYN_EXIT_INTERNAL : 0;
+}
+
+static const char *const model_names[MUSCLES] = {"m1", "m2", "m3", "m4", "m5", "m6"};
+
+static int model_index(const char *name)
+{
+    for (int i = 0; i < MUSCLES; i++)
+        if (!strcmp(name, model_names[i]))
+            return i;
+    return -1;
+}
+
+// "DeltA=m1,..." or the defaults: model muscle names as EMG columns, else the twin's channels.
+static int channel_map(const msyn_job *job, const msyn_table *t, const char *path, int *col)
+{
+    char err[512];
+    const char *src[MUSCLES];
+    char buf[512], *save = NULL;
+    if (job->channels) {
+        snprintf(buf, sizeof buf, "%s", job->channels);
+        int k = 0;
+        for (int i = 0; i < MUSCLES; i++)
+            src[i] = NULL;
+        for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save), k++) {
+            char *eq = strchr(tok, '=');
+            int m = eq ? model_index(eq + 1) : -1;
+            if (!eq || m < 0) {
+                snprintf(err, sizeof err, "--channels: '%s' is not CHANNEL=m1..m6", tok);
+                return bad(job, err);
+            }
+            *eq = '\0';
+            src[m] = tok;
+        }
+        for (int i = 0; i < MUSCLES; i++)
+            if (!src[i]) {
+                snprintf(err, sizeof err, "--channels: no channel feeds muscle m%d", i + 1);
+                return bad(job, err);
+            }
+    } else {
+        int direct = 1;
+        for (int i = 0; i < MUSCLES; i++)
+            direct &= msyn_table_column(t, model_names[i]) > 0;
+        for (int i = 0; i < MUSCLES; i++)
+            src[i] = direct ? model_names[i] : msyn_twin_model_channels[i];
+    }
+    for (int i = 0; i < MUSCLES; i++)
+        if ((col[i] = msyn_table_column(t, src[i])) < 1) {
+            snprintf(err, sizeof err, "%s:1: no channel '%s' for muscle m%d (give --channels)", path,
+                     src[i], i + 1);
+            return bad(job, err);
+        }
+    return 0;
+}
+
+static int load_emg(const msyn_job *job, inputs *in)
+{
+    char err[512];
+    msyn_table t;
+    if (msyn_table_read(job->emg, 0, &t, err, sizeof err) ||
+        msyn_table_check_time(&t, job->emg, 100, err, sizeof err)) {
+        msyn_table_free(&t);
+        return bad(job, err);
+    }
+    int col[MUSCLES], rc = channel_map(job, &t, job->emg, col);
+    double fs = 1.0 / (t.data[t.n_cols] - t.data[0]);
+    if (!rc && fs < 999.0) {
+        snprintf(err, sizeof err, "%s:3:1 (time_s): sampled at %g Hz; raw EMG needs >= 1 kHz", job->emg, fs);
+        rc = bad(job, err);
+    }
+    if (rc) {
+        msyn_table_free(&t);
+        return rc;
+    }
+    int m = t.n_cols - 1, n = t.n_rows;
+    double *raw = malloc(sizeof(double) * (size_t)m * (size_t)n);
+    for (int c = 0; c < m; c++)
+        for (int r = 0; r < n; r++)
+            raw[(size_t)c * (size_t)n + (size_t)r] = t.data[(size_t)r * (size_t)t.n_cols + (size_t)c + 1];
+    msyn_extract_def xd = msyn_default_extract_def();
+    xd.n_synergies = job->n_synergies;
+    double rate;
+    struct timespec ts0, ts1;
+    clock_gettime(CLOCK_MONOTONIC, &ts0);
+    rc = msyn_extract_synergies(raw, m, n, fs, &xd, &in->nmf, &rate, err, sizeof err);
+    free(raw);
+    if (rc) {
+        msyn_table_free(&t);
+        return bad(job, err);
+    }
+    int N = in->N = in->nmf.k, nc = in->nmf.n;
+    in->vaf = in->nmf.vaf;
+    // the throws in C, averaged on a normalised time base, stretched to the target
+    msyn_segment_def sd = {.threshold = 0.1, .smooth = (int)lround(0.05 * rate),
+                           .min_gap = (int)lround(0.1 * rate), .min_length = (int)lround(0.3 * rate)};
+    int start[256], end[256];
+    int k = msyn_segment_throws(in->nmf.C, N, nc, &sd, start, end, 256);
+    if (k < 1) {
+        snprintf(err, sizeof err, "%s: no throw found in the synergy activity", job->emg);
+        msyn_table_free(&t);
+        return bad(job, err);
+    }
+    in->throws_found = k;
+    in->C_init = malloc(sizeof(double) * (size_t)in->n_target * (size_t)N);
+    msyn_average_segments(in->nmf.C, N, nc, start, end, k, in->n_target, in->C_init);
+    in->W = malloc(sizeof(double) * MUSCLES * (size_t)N);
+    for (int i = 0; i < MUSCLES; i++)
+        memcpy(in->W + (size_t)i * (size_t)N, in->nmf.W + (size_t)(col[i] - 1) * (size_t)N,
+               sizeof(double) * (size_t)N);
+    in->w_rows = m;
+    in->w_names = malloc(sizeof(char *) * (size_t)m);
+    in->W_all = malloc(sizeof(double) * (size_t)m * (size_t)N);
+    memcpy(in->W_all, in->nmf.W, sizeof(double) * (size_t)m * (size_t)N);
+    static char names[64][64];
+    for (int c = 0; c < m && c < 64; c++) {
+        snprintf(names[c], sizeof names[c], "%s", t.names[c + 1]);
+        in->w_names[c] = names[c];
+    }
+    clock_gettime(CLOCK_MONOTONIC, &ts1);
+    in->extract_seconds = ts1.tv_sec - ts0.tv_sec + 1e-9 * (ts1.tv_nsec - ts0.tv_nsec);
+    msyn_table_free(&t);
+    return 0;
+}
+
+// Given W.csv and C.csv: W's rows for the model muscles, C stretched onto the target.
+static int load_synergies(const msyn_job *job, inputs *in)
+{
+    char err[512];
+    if (msyn_synergy_set_read(&in->given, job->synergies, job->coeffs, err, sizeof err))
+        return bad(job, err);
+    msyn_synergy_set *s = &in->given;
+    int N = in->N = s->n_synergies;
+    if (s->n_samples < 2) {
+        snprintf(err, sizeof err, "%s: at least two coefficient samples needed", job->coeffs);
+        return bad(job, err);
+    }
+    int idx[MUSCLES];
+    if (msyn_name_map((const char *const *)s->muscles, s->n_muscles, model_names, MUSCLES, idx, err,
+                      sizeof err)) {
+        char msg[700];
+        snprintf(msg, sizeof msg, "%s: rows must name the model muscles m1..m6: %s", job->synergies, err);
+        return bad(job, msg);
+    }
+    in->W = malloc(sizeof(double) * MUSCLES * (size_t)N);
+    for (int i = 0; i < MUSCLES; i++)
+        memcpy(in->W + (size_t)i * (size_t)N, s->W + (size_t)idx[i] * (size_t)N, sizeof(double) * (size_t)N);
+    in->C_init = malloc(sizeof(double) * (size_t)in->n_target * (size_t)N);
+    double c0 = s->time[0], c1 = s->time[s->n_samples - 1];
+    for (int k = 0; k < in->n_target; k++) {
+        double x = c0 + (c1 - c0) * k / (in->n_target - 1);
+        int i = 0;
+        while (i + 2 < s->n_samples && s->time[i + 1] <= x)
+            i++;
+        double w = (x - s->time[i]) / (s->time[i + 1] - s->time[i]);
+        w = w < 0 ? 0 : w > 1 ? 1 : w;
+        for (int j = 0; j < N; j++)
+            in->C_init[(size_t)k * (size_t)N + (size_t)j] =
+                (1 - w) * s->C[(size_t)j * (size_t)s->n_samples + (size_t)i] +
+                w * s->C[(size_t)j * (size_t)s->n_samples + (size_t)i + 1];
+    }
+    in->w_rows = s->n_muscles;
+    in->w_names = malloc(sizeof(char *) * (size_t)s->n_muscles);
+    for (int i = 0; i < s->n_muscles; i++)
+        in->w_names[i] = s->muscles[i];
+    in->W_all = malloc(sizeof(double) * (size_t)s->n_muscles * (size_t)N);
+    memcpy(in->W_all, s->W, sizeof(double) * (size_t)s->n_muscles * (size_t)N);
+    return 0;
+}
+
+// --- progress, on a terminal only ------------------------------------------
+static void calib_progress(void *ctx, int dof, int evals, double best)
+{
+    (void)ctx;
+    if (evals % 10 == 0)
+        fprintf(stderr, "\r  calibrating %-8s evaluation %5d  error %.5g rad^2   ",
+                dof < 0 ? "jointly" : msyn_arm_dof_short[dof], evals, best);
+}
+
+static void adapt_progress(void *ctx, int k, int n, double cost)
+{
+    (void)ctx;
+    if (k % 5 == 0 || k + 1 == n)
+        fprintf(stderr, "\r  adapting interval %4d/%d  cost %.4g                     ", k + 1, n, cost);
+}
+
+// --- outputs ----------------------------------------------------------------
+static json_object *dof_object(const double *v)
+{
+    json_object *o = json_object_new_object();
+    for (int j = 0; j < 3; j++)
+        json_object_object_add(o, msyn_arm_dof_short[j], json_object_new_double(v[j]));
+    return o;
+}
+
+static int write_json_file(const char *path, json_object *o, char *err, size_t n)
+{
+    msyn_atomic_file f;
+    int rc = msyn_atomic_open(&f, path, err, n);
+    if (!rc) {
+        fprintf(f.fp, "%s\n", json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY |
+                                                                  JSON_C_TO_STRING_SPACED));
+        rc = msyn_atomic_commit(&f, err, n);
+    }
+    return rc;
+}
+
+// The twin's truth beside the calibrated parameters (only tests and this section read it).
+static json_object *truth_section(const char *path, const msyn_param_set *cal)
+{
+    json_object *t = json_object_from_file(path);
+    if (!t)
+        return NULL;
+    json_object *params, *muscles, *out = json_object_new_object(), *rows = json_object_new_array();
+    if (json_object_object_get_ex(t, "params", &params) &&
+        json_object_object_get_ex(params, "muscles", &muscles))
+        for (size_t i = 0; i < json_object_array_length(muscles) && (int)i < cal->n_muscles; i++) {
+            json_object *m = json_object_array_get_idx(muscles, i), *v, *row = json_object_new_object();
+            static const char *const keys[4] = {"f0", "l_rest", "moment_arm", "q_rest_deg"};
+            const msyn_muscle_def *d = &cal->muscles[i];
+            double got[4] = {d->f0, d->l_rest, d->moment_arm, d->q_rest * 180 / M_PI};
+            json_object_object_add(row, "name", json_object_new_string(cal->names[i]));
+            for (int k = 0; k < 4; k++) {
+                char key[32];
+                snprintf(key, sizeof key, "%s_true", keys[k]);
+                if (json_object_object_get_ex(m, keys[k], &v))
+                    json_object_object_add(row, key, json_object_new_double(json_object_get_double(v)));
+                snprintf(key, sizeof key, "%s_calibrated", keys[k]);
+                json_object_object_add(row, key, json_object_new_double(got[k]));
+            }
+            json_object_array_add(rows, row);
+        }
+    json_object_object_add(out, "file", json_object_new_string(path));
+    json_object_object_add(out, "muscles", rows);
+    json_object_object_add(out, "note", json_object_new_string(
+        "the twin's muscles use thelen2003 curves and angle-dependent moment arms; the model "
+        "keeps degroote2016 and constant arms, so calibrated values need not equal the truth"));
+    json_object_put(t);
+    return out;
+}
+
+static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
+{
+    char path[4200], err[256];
+    int n = in->n_target, N = in->N, rc = 0;
+    double *x = malloc(sizeof(double) * (size_t)n * (size_t)(1 + 2 * N));
+    double *c0 = x + n, *c1 = c0 + (size_t)n * (size_t)N;
+    for (int k = 0; k < n; k++)
+        x[k] = in->t[k] + in->t_offset;
+    // figs. 9, 10, 12: recorded vs simulated angles, one figure per stage
+    for (int s = 0; s < res->n_stages && !rc; s++) {
+        msyn_series ser[6];
+        msyn_panel p[3];
+        char title[3][96];
+        double *buf = malloc(sizeof(double) * (size_t)n * 6);
+        for (int j = 0; j < 3; j++) {
+            double *a = buf + 2 * j * n, *b = a + n;
+            for (int k = 0; k < n; k++)
+                a[k] = in->q[3 * k + j] * 180 / M_PI, b[k] = res->stage[s].q[3 * k + j] * 180 / M_PI;
+            ser[2 * j] = (msyn_series){"recorded", x, a, n, 0, 7};
+            ser[2 * j + 1] = (msyn_series){"simulated", x, b, n, 1, j};
+            snprintf(title[j], sizeof title[j], "%s flexion, %s: r2 = %.3f, RMSE %.2f deg",
+                     msyn_arm_dof_short[j], res->stage[s].name, res->stage[s].r2[j],
+                     res->stage[s].rmse_deg[j]);
+            p[j] = (msyn_panel){title[j], "time (s)", "angle (deg)", ser + 2 * j, 2};
+        }
+        char name[64];
+        snprintf(name, sizeof name, "angles_%s.png", res->stage[s].name);
+        rc = msyn_plot_lines(msyn_cli_path(path, sizeof path, job->out, name), 900, 900, p, 3, 1, err,
+                             sizeof err);
+        free(buf);
+    }
+    // fig. 11: C(t) before and after adaptation
+    if (!rc && res->n_stages == 3) {
+        msyn_series ser[2 * 8];
+        msyn_panel p[8];
+        char title[8][48];
+        int np = N < 8 ? N : 8;
+        for (int j = 0; j < np; j++) {
+            for (int k = 0; k < n; k++) {
+                c0[(size_t)j * (size_t)n + (size_t)k] = in->C_init[(size_t)k * (size_t)N + (size_t)j];
+                c1[(size_t)j * (size_t)n + (size_t)k] = res->C_adapted[(size_t)k * (size_t)N + (size_t)j];
+            }
+            ser[2 * j] = (msyn_series){"extracted", x, c0 + (size_t)j * (size_t)n, n, 0, 7};
+            ser[2 * j + 1] = (msyn_series){"adapted", x, c1 + (size_t)j * (size_t)n, n, 0, j};
+            snprintf(title[j], sizeof title[j], "c%d(t)", j + 1);
+            p[j] = (msyn_panel){title[j], "time (s)", "c", ser + 2 * j, 2};
+        }
+        rc = msyn_plot_lines(msyn_cli_path(path, sizeof path, job->out, "coefficients.png"), 900,
+                             170 * np + 60, p, np, 1, err, sizeof err);
+    }
+    // fig. 7: W, one bar panel per synergy
+    if (!rc && in->W_all) {
+        const double *rows[16];
+        char titles[16][32];
+        const char *tp[16];
+        double *wt = malloc(sizeof(double) * (size_t)N * (size_t)in->w_rows);
+        int np = N < 16 ? N : 16;
+        for (int j = 0; j < np; j++) {
+            for (int i = 0; i < in->w_rows; i++)
+                wt[(size_t)j * (size_t)in->w_rows + (size_t)i] = in->W_all[(size_t)i * (size_t)N + (size_t)j];
+            rows[j] = wt + (size_t)j * (size_t)in->w_rows;
+            snprintf(titles[j], sizeof titles[j], "w%d", j + 1);
+            tp[j] = titles[j];
+        }
+        rc = msyn_plot_bars(msyn_cli_path(path, sizeof path, job->out, "synergies.png"), 900,
+                            150 * np + 80, "Synergies W", (const char *const *)in->w_names, in->w_rows,
+                            rows, tp, np, err, sizeof err);
+        free(wt);
+    }
+    free(x);
+    if (rc)
+        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+    return rc;
+}
+
+static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
+{
+    char path[4200], err[512];
+    int n = in->n_target, N = in->N, rc = 0;
+    // trajectories: target and each stage's simulation (deg)
+    int cols = 1 + 3 + 3 * res->n_stages;
+    char names[16][64];
+    const char *cn[16];
+    cn[0] = "time_s";
+    for (int j = 0; j < 3; j++)
+        snprintf(names[1 + j], 64, "%s_recorded_deg", msyn_arm_dof_names[j]), cn[1 + j] = names[1 + j];
+    for (int s = 0; s < res->n_stages; s++)
+        for (int j = 0; j < 3; j++) {
+            int c = 4 + 3 * s + j;
+            snprintf(names[c], 64, "%s_%s_deg", msyn_arm_dof_names[j], res->stage[s].name);
+            cn[c] = names[c];
+        }
+    msyn_table t;
+    rc = msyn_table_init(&t, n, cols, cn, NULL, NULL);
+    for (int k = 0; !rc && k < n; k++) {
+        double *row = t.data + (size_t)k * (size_t)cols;
+        row[0] = in->t[k] + in->t_offset;
+        for (int j = 0; j < 3; j++)
+            row[1 + j] = in->q[3 * k + j] * 180 / M_PI;
+        for (int s = 0; s < res->n_stages; s++)
+            for (int j = 0; j < 3; j++)
+                row[4 + 3 * s + j] = res->stage[s].q[3 * k + j] * 180 / M_PI;
+    }
+    if (!rc)
+        rc = msyn_table_write(msyn_cli_path(path, sizeof path, job->out, "trajectories.csv"), &t, 9,
+                              err, sizeof err);
+    msyn_table_free(&t);
+    // C_init.csv, C_adapted.csv, W.csv (the model's six rows), calibrated parameters
+    char cnames[33][16];
+    const char *ccn[33];
+    ccn[0] = "time_s";
+    for (int j = 0; j < N && j < 32; j++)
+        snprintf(cnames[j], 16, "c%d", j + 1), ccn[1 + j] = cnames[j];
+    for (int which = 0; which < 2 && !rc; which++) {
+        const double *C = which ? res->C_adapted : in->C_init;
+        rc = msyn_table_init(&t, n, 1 + N, ccn, NULL, NULL);
+        for (int k = 0; !rc && k < n; k++) {
+            t.data[(size_t)k * (size_t)(1 + N)] = in->t[k] + in->t_offset;
+            memcpy(t.data + (size_t)k * (size_t)(1 + N) + 1, C + (size_t)k * (size_t)N,
+                   sizeof(double) * (size_t)N);
+        }
+        if (!rc)
+            rc = msyn_table_write(msyn_cli_path(path, sizeof path, job->out,
+                                                which ? "C_adapted.csv" : "C_init.csv"),
+                                  &t, 9, err, sizeof err);
+        msyn_table_free(&t);
+    }
+    if (!rc) {
+        const char *wn[32];
+        char wnames[32][16];
+        for (int j = 0; j < N && j < 32; j++)
+            snprintf(wnames[j], 16, "w%d", j + 1), wn[j] = wnames[j];
+        rc = msyn_table_init(&t, MUSCLES, N, wn, "muscle", model_names);
+        if (!rc) {
+            memcpy(t.data, in->W, sizeof(double) * MUSCLES * (size_t)N);
+            rc = msyn_table_write(msyn_cli_path(path, sizeof path, job->out, "W.csv"), &t, 9, err,
+                                  sizeof err);
+        }
+        msyn_table_free(&t);
+    }
+    if (!rc)
+        rc = msyn_param_set_write(msyn_cli_path(path, sizeof path, job->out, "params_calibrated.json"),
+                                  &res->calibrated, err, sizeof err);
+    if (rc)
+        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+    return rc;
+}
+
+static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
+{
+    json_object *r = json_object_new_object(), *stages = json_object_new_array();
+    for (int s = 0; s < res->n_stages; s++) {
+        json_object *o = json_object_new_object();
+        json_object_object_add(o, "name", json_object_new_string(res->stage[s].name));
+        json_object_object_add(o, "r2", dof_object(res->stage[s].r2));
+        json_object_object_add(o, "rmse_deg", dof_object(res->stage[s].rmse_deg));
+        json_object_object_add(o, "seconds", json_object_new_double(res->stage[s].seconds));
+        json_object_array_add(stages, o);
+    }
+    json_object_object_add(r, "stages", stages);
+    json_object_object_add(r, "c_correlation", json_object_new_double(res->c_correlation));
+    json_object_object_add(r, "total_seconds", json_object_new_double(res->total_seconds));
+    json_object *x = json_object_new_object();
+    json_object_object_add(x, "source", json_object_new_string(job->emg ? "emg" : "given"));
+    json_object_object_add(x, "n_synergies", json_object_new_int(in->N));
+    if (job->emg) {
+        json_object_object_add(x, "vaf", json_object_new_double(in->vaf));
+        json_object_object_add(x, "throws_found", json_object_new_int(in->throws_found));
+        json_object_object_add(x, "seconds", json_object_new_double(in->extract_seconds));
+    }
+    json_object_object_add(r, "extraction", x);
+    json_object *c = json_object_new_object();
+    json_object_object_add(c, "mode", json_object_new_string(
+        job->options.calibrate_off ? "off" : job->options.calibrate.mode == MSYN_CALIBRATE_JOINT ? "joint" : "per-dof"));
+    json_object_object_add(c, "algorithm", json_object_new_string("NLopt LN_BOBYQA"));
+    json_object_object_add(c, "evaluations", json_object_new_int(res->calib.evals));
+    json_object_object_add(c, "cost_initial_rad2", json_object_new_double(res->calib.cost_initial));
+    json_object_object_add(c, "cost_final_rad2", json_object_new_double(res->calib.cost_final));
+    json_object_object_add(r, "calibration", c);
+    json_object *a = json_object_new_object();
+    const msyn_adapt_options *ao = &job->options.adapt;
+    json_object_object_add(a, "mode", json_object_new_string(job->options.adapt_off ? "off" : job->adapt_name));
+    json_object_object_add(a, "input", json_object_new_string(ao->input == MSYN_INPUT_EXCITATION ? "excitation" : "activation"));
+    json_object_object_add(a, "filter", json_object_new_boolean(ao->filter));
+    json_object_object_add(a, "w_rate", json_object_new_double(ao->w_rate));
+    json_object_object_add(a, "w_init", json_object_new_double(ao->w_init));
+    json_object_object_add(a, "w_effort", json_object_new_double(ao->w_effort));
+    json_object_object_add(a, "evaluations", json_object_new_int(res->adapt.evals));
+    json_object_object_add(r, "adaptation", a);
+    char *ps = msyn_param_set_to_json(&res->calibrated);
+    json_object_object_add(r, "params", ps ? json_tokener_parse(ps) : NULL);
+    free(ps);
+    if (job->truth)
+        json_object_object_add(r, "truth", truth_section(job->truth, &res->calibrated));
+    char path[4200], err[512];
+    const char *p = job->report ? job->report : msyn_cli_path(path, sizeof path, job->out, "report.json");
+    int rc = write_json_file(p, r, err, sizeof err);
+    json_object_put(r);
+    if (rc)
+        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+    return rc;
+}
+
+static void print_table(const inputs *in, const msyn_pipeline_result *res, const msyn_job *job)
+{
+    if (job->emg)
+        printf("synergies: N = %d from %s (VAF %.3f), %d throws averaged, %.2f s\n", in->N, job->emg,
+               in->vaf, in->throws_found, in->extract_seconds);
+    printf("%-11s %9s %9s %9s   %9s %9s %9s %9s\n", "stage", "r2 sh", "r2 el", "r2 wr", "RMSE sh",
+           "RMSE el", "RMSE wr", "seconds");
+    for (int s = 0; s < res->n_stages; s++) {
+        const msyn_stage *st = &res->stage[s];
+        printf("%-11s %9.4f %9.4f %9.4f   %8.2f° %8.2f° %8.2f° %9.2f\n", st->name, st->r2[0], st->r2[1],
+               st->r2[2], st->rmse_deg[0], st->rmse_deg[1], st->rmse_deg[2], st->seconds);
+    }
+    if (res->n_stages == 3)
+        printf("C(t) correlation adapted vs extracted: %.3f; total %.2f s\n", res->c_correlation,
+               res->total_seconds);
+}
+
+int msyn_job_run(const msyn_job *job)
+{
+    static inputs in;
+    memset(&in, 0, sizeof in);
+    char err[512];
+    int status = load_target(job, &in);
+    if (!status) {
+        if (job->params) {
+            if (msyn_param_set_read(job->params, &in.params, err, sizeof err))
+                status = bad(job, err);
+        } else {
+            msyn_arm_param_defaults(&in.params);
+        }
+    }
+    for (int i = 0; !status && i < in.params.n_muscles; i++)
+        if (i >= MUSCLES || strcmp(in.params.names[i], model_names[i]) != 0) {
+            snprintf(err, sizeof err, "%s: the pipeline's arm has muscles m1..m6, in that order",
+                     job->params ? job->params : "parameters");
+            status = bad(job, err);
+        }
+    if (!status && in.params.n_muscles != MUSCLES)
+        status = bad(job, "the pipeline's arm needs six muscles m1..m6");
+    if (!status) {
+        in.sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+        if (!in.sk)
+            status = MSYN_EXIT_INTERNAL, fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+        for (int j = 0; !status && j < 3; j++)
+            in.flex[j] = msyn_skeleton_find_dof(in.sk, msyn_skeleton_flexion_dofs[j]);
+    }
+    if (!status && job->kinematics)
+        status = load_kinematics_csv(job, &in);
+    else if (!status && job->bvh)
+        status = load_kinematics_bvh(job, &in);
+    if (!status)
+        status = job->emg ? load_emg(job, &in) : load_synergies(job, &in);
+    if (!status && msyn_cli_mkdir(job->cmd, job->out))
+        status = MSYN_EXIT_BAD_INPUT;
+    if (status) {
+        free_inputs(&in);
+        return status;
+    }
+    msyn_pipeline_input pin = {.skeleton = in.sk, .dof_names = msyn_arm_dof_names,
+                               .kinematics = in.kq ? &in.kin : NULL,
+                               .kinematics_rate = in.kq ? &in.kin_rate : NULL, .target_time = in.t,
+                               .target = in.q, .n_target = in.n_target, .params = &in.params,
+                               .W = in.W, .n_synergies = in.N, .C_init = in.C_init, .dt = sim_dt};
+    memcpy(pin.flexion_dof, in.flex, sizeof in.flex);
+    msyn_pipeline_options opt = job->options;
+    if (isatty(2)) {
+        opt.calibrate.progress = calib_progress;
+        opt.adapt.progress = adapt_progress;
+    }
+    static msyn_pipeline_result res;
+    int rc = msyn_pipeline_run(&pin, &opt, &res, err, sizeof err);
+    if (isatty(2))
+        fprintf(stderr, "\r%78s\r", "");
+    if (res.n_stages > 0)
+        print_table(&in, &res, job);
+    if (rc) {
+        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+        status = rc == MSYN_EDIVERGED || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
+    } else if (write_outputs(job, &in, &res) || write_report(job, &in, &res) || figures(job, &in, &res)) {
+        status = MSYN_EXIT_INTERNAL;
+    } else {
+        printf("wrote %s/ (report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv, "
+               "params_calibrated.json, figures)\n", job->out);
+    }
+    msyn_pipeline_result_free(&res);
+    free_inputs(&in);
+    return status;
+}

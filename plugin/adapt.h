@@ -1,0 +1,57 @@
+// C(t) adaptation (paper eq. 13) and activation filtering (eqs. 14-17): with W
+// fixed, each control interval's coefficients c in (0, 1)^N are chosen from a
+// restored snapshot to minimise the flexion error at the interval's end,
+//   sum_k |q_k - q_dk| + w_rate T sum_k |qdot_k - qdot_dk|
+//   + w_init ||c - c_init||^2 + w_effort ||c||^2 + w_smooth ||c - c_prev||^2,
+// then the world advances with the chosen c. With a horizon of H intervals the
+// error terms are summed at the ends of the next H intervals, c held over all
+// of them, and only the first is kept (receding horizon: with activation
+// dynamics in the loop, an excitation shows in the motion only after tens of
+// milliseconds). The paper's form is H = 1, w_rate = w_init = w_effort = 0,
+// followed by the discrete activation filter; the rate
+// term damps the interval-by-interval tracking, the penalties keep C close to
+// the extracted synergies and cheap, and MSYN_INPUT_EXCITATION runs activation
+// dynamics inside the loop (then no filter is needed).
+#ifndef MSYN_ADAPT_H
+#define MSYN_ADAPT_H
+
+#include "throw_sim.h"
+
+/// Weights, budget and input mode.
+typedef struct msyn_adapt_options {
+    msyn_input_mode input; ///< activation (the paper) or excitation (dynamics in the loop)
+    double w_rate;         ///< weight of the rate error (in control periods)
+    double w_init;         ///< weight of ||c - c_init||^2 (rad per unit^2)
+    double w_effort;       ///< weight of ||c||^2
+    double w_smooth;       ///< weight of ||c - c_previous||^2 (the previous interval's choice)
+    int horizon;           ///< intervals looked ahead (1: the paper's one-step form)
+    int squared;           ///< sum squared errors (in rad^2 / rad) instead of absolute ones
+    int max_evals;         ///< per interval
+    double xtol_abs;       ///< stop when c moves by less
+    int filter;            ///< apply eqs. 14-17 afterwards (the paper)
+    double tau_ne, tau_act; ///< filter time constants (s)
+    /// Called after each interval with its index, count and the interval's cost.
+    void (*progress)(void *ctx, int interval, int n_intervals, double cost);
+    void *progress_ctx;
+} msyn_adapt_options;
+
+/// Outcome.
+typedef struct msyn_adapt_result {
+    int evals;
+    double cost; ///< summed interval costs
+} msyn_adapt_result;
+
+/// The paper's setting: activations, horizon 1, no penalties, filter on (1 ms, 50 ms),
+/// 200 evals, xtol 1e-4.
+msyn_adapt_options msyn_default_adapt_options(void);
+
+/// Adapt C_init (n_target x N) into C_out (same shape; the last row repeats the one
+/// before). The model's W is used; the sim's driven DOF are tracked.
+int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+               const double *C_init, double *C_out, const msyn_adapt_options *opt,
+               msyn_adapt_result *res, char *err, size_t err_len);
+
+/// Filter each coefficient column of C (n x N, period te) with eqs. 14-17, in place.
+int msyn_filter_coeffs(double *C, int n, int N, double te, double tau_ne, double tau_act);
+
+#endif

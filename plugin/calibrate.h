@@ -1,0 +1,52 @@
+// Muscle parameter calibration (paper eq. 12): P = {F0, l_mr, r} per muscle and
+// q_r per DOF, minimising sum_t sum_k (q_k(t) - q_dk(t))^2 over whole-throw
+// simulations driven by fixed synergies, within eq. 12's bounds (moment-arm
+// sign fixed by the muscle's action). NLopt's BOBYQA (Powell): bounded,
+// derivative-free, built for smooth noise-free objectives such as a
+// deterministic simulation, and frugal in evaluations.
+#ifndef MSYN_CALIBRATE_H
+#define MSYN_CALIBRATE_H
+
+#include "throw_sim.h"
+
+/// Which DOF are calibrated together.
+typedef enum msyn_calibrate_mode {
+    MSYN_CALIBRATE_JOINT = 0,  ///< all three DOF muscle-driven at once (the paper's §3.5)
+    MSYN_CALIBRATE_PER_DOF = 1 ///< one DOF at a time, the other two follow q_d (the paper)
+} msyn_calibrate_mode;
+
+/// Bounds and budget.
+typedef struct msyn_calibrate_options {
+    msyn_calibrate_mode mode;
+    double f0_range[2];    ///< F0 within these multiples of its initial value
+    double r_range[2];     ///< |r| within these multiples of its initial value
+    double q_rest_span;    ///< q_r within +- this (rad) of its initial value, and [-pi, pi]
+    int max_evals;         ///< per optimisation
+    double xtol_rel;       ///< stop when a step changes every scaled variable by less
+    msyn_input_mode input; ///< how W C drives the muscles
+    /// Called after each evaluation with the DOF (-1 joint), count and best cost.
+    void (*progress)(void *ctx, int dof, int evals, double best);
+    void *progress_ctx;
+} msyn_calibrate_options;
+
+/// Outcome.
+typedef struct msyn_calibrate_result {
+    int evals;
+    double cost_initial, cost_final; ///< sum of squared errors (rad^2)
+    int nlopt_status;                ///< NLopt's return code of the last optimisation
+} msyn_calibrate_result;
+
+/// F0 x [0.25, 4], |r| x [0.5, 2], q_r +- 90 deg, 1500 evaluations, xtol 1e-4, joint mode.
+msyn_calibrate_options msyn_default_calibrate_options(void);
+
+/// Calibrate the model's muscles in place; muscle_dof[i] (0..2) names each muscle's
+/// flexion DOF; C is n_target x N coefficients. 0 or a negative code with a message.
+int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, const double *C,
+                   const int *muscle_dof, const msyn_calibrate_options *opt,
+                   msyn_calibrate_result *res, char *err, size_t err_len);
+
+/// Sum of squared flexion errors of one whole-throw run over the driven DOF (mask).
+double msyn_throw_cost(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                       const double *C, msyn_input_mode mode, const int driven[3], double *q_out);
+
+#endif

@@ -1,0 +1,156 @@
+#include "pipeline.h"
+#include "metrics.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+msyn_pipeline_options msyn_default_pipeline_options(void)
+{
+    msyn_pipeline_options o = {.calibrate = msyn_default_calibrate_options(),
+                               .adapt = msyn_default_adapt_options()};
+    // Tuned on the bundled twin (seed 1) and checked on others: squared errors
+    // over an 80 ms horizon track to r2 > 0.99; w_init keeps C near the extracted
+    // synergies (correlation > 0.8); xtol 1e-3 halves the cost at equal quality.
+    o.adapt.input = MSYN_INPUT_EXCITATION;
+    o.adapt.filter = 0;
+    o.adapt.squared = 1;
+    o.adapt.horizon = 8;
+    o.adapt.w_rate = 0.5;
+    o.adapt.w_init = 0.02;
+    o.adapt.w_effort = 0.0002;
+    o.adapt.xtol_abs = 1e-3;
+    return o;
+}
+
+static void score(msyn_stage *s, const char *name, const double *target, int n, double seconds)
+{
+    snprintf(s->name, sizeof s->name, "%s", name);
+    for (int j = 0; j < 3; j++) {
+        s->r2[j] = msyn_r2(target + j, 3, s->q + j, 3, n);
+        s->rmse_deg[j] = msyn_rmse(target + j, 3, s->q + j, 3, n) * 180.0 / M_PI;
+    }
+    s->seconds = seconds;
+}
+
+// Which of the three DOF each muscle acts on, from its joint name.
+static int muscle_dofs(const msyn_pipeline_input *in, int *dof, char *err, size_t n)
+{
+    for (int i = 0; i < in->params->n_muscles; i++) {
+        dof[i] = -1;
+        for (int j = 0; j < 3; j++)
+            if (strcmp(in->params->joints[i], in->dof_names[j]) == 0)
+                dof[i] = j;
+        if (dof[i] < 0)
+            return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint %s is not a flexion DOF",
+                             in->params->names[i], in->params->joints[i]);
+    }
+    return 0;
+}
+
+int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options *opt,
+                      msyn_pipeline_result *res, char *err, size_t n)
+{
+    double t_start = now();
+    memset(res, 0, sizeof *res);
+    int T = in->n_target, N = in->n_synergies, M = in->params->n_muscles;
+    res->n_target = T;
+    res->n_synergies = N;
+    msyn_param_set_copy(&res->calibrated, in->params);
+    int dof[MSYN_PARAMS_MAX_MUSCLES];
+    int rc = muscle_dofs(in, dof, err, n);
+    dJointID hinge[3];
+    for (int j = 0; j < 3; j++)
+        hinge[j] = in->skeleton->dof_joint[in->flexion_dof[j]];
+    if (!rc)
+        rc = msyn_param_set_bind(&res->calibrated, in->dof_names, hinge, 3, err, n);
+    if (rc)
+        return rc;
+    msyn_model_def md = msyn_param_set_model_def(&res->calibrated);
+    md.synergies = in->W;
+    md.n_synergies = N;
+    msyn_model *model = msyn_model_create(&md, err, n);
+    msyn_state *st = model ? msyn_state_create(model) : NULL;
+    res->C_adapted = malloc(sizeof(double) * (size_t)T * (size_t)N);
+    for (int s = 0; s < MSYN_PIPELINE_STAGES; s++)
+        res->stage[s].q = malloc(sizeof(double) * 3 * (size_t)T);
+    if (!st || !res->C_adapted || !res->stage[2].q || !res->stage[1].q || !res->stage[0].q) {
+        msyn_state_destroy(st);
+        msyn_model_destroy(model);
+        return model ? msyn_fail(err, n, MSYN_ENOMEM, "pipeline: out of memory") : MSYN_EINVAL;
+    }
+    memcpy(res->C_adapted, in->C_init, sizeof(double) * (size_t)T * (size_t)N);
+    msyn_throw_def td = {.skeleton = in->skeleton, .kinematics = in->kinematics,
+                         .kinematics_rate = in->kinematics_rate,
+                         .target_time = in->target_time, .target = in->target, .n_target = T,
+                         .dt = in->dt};
+    memcpy(td.flexion_dof, in->flexion_dof, sizeof td.flexion_dof);
+    msyn_throw_sim sim;
+    rc = msyn_throw_sim_init(&sim, &td, model, err, n);
+    const int all[3] = {1, 1, 1};
+    msyn_input_mode mode = opt->adapt.input;
+    msyn_calibrate_options co = opt->calibrate;
+    co.input = mode;
+    double t0;
+    // raw replay: default parameters, extracted synergies (paper §3.2)
+    if (!rc) {
+        t0 = now();
+        if (msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[0].q))
+            rc = msyn_fail(err, n, MSYN_EDIVERGED, "raw replay diverged: check the parameters");
+        else
+            score(&res->stage[0], "raw", in->target, T, now() - t0), res->n_stages = 1;
+    }
+    // calibration (eq. 12)
+    if (!rc) {
+        t0 = now();
+        if (!opt->calibrate_off)
+            rc = msyn_calibrate(&sim, model, st, in->C_init, dof, &co, &res->calib, err, n);
+        for (int i = 0; !rc && i < M; i++) { // the calibrated numbers, back into the file form
+            msyn_muscle_def *d = &res->calibrated.muscles[i];
+            d->f0 = model->params[i].f0, d->l_rest = model->params[i].l_rest;
+            d->moment_arm = model->params[i].moment_arm, d->q_rest = model->params[i].q_rest;
+        }
+        if (!rc && msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[1].q))
+            rc = msyn_fail(err, n, MSYN_EDIVERGED, "calibrated replay diverged");
+        if (!rc)
+            score(&res->stage[1], "calibrated", in->target, T, now() - t0), res->n_stages = 2;
+    }
+    // C(t) adaptation (eq. 13) and filtering (eqs. 14-17)
+    if (!rc) {
+        t0 = now();
+        msyn_throw_sim_set_driven(&sim, all);
+        if (!opt->adapt_off)
+            rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &opt->adapt, &res->adapt,
+                            err, n);
+        if (!rc && msyn_throw_sim_run(&sim, model, st, res->C_adapted, mode, res->stage[2].q))
+            rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapted replay diverged");
+        if (!rc) {
+            score(&res->stage[2], "adapted", in->target, T, now() - t0), res->n_stages = 3;
+            res->c_correlation = msyn_correlation(in->C_init, 1, res->C_adapted, 1, T * N);
+        }
+    }
+    if (sim.start)
+        msyn_throw_sim_free(&sim);
+    msyn_state_destroy(st);
+    msyn_model_destroy(model);
+    for (int i = 0; i < res->calibrated.n_muscles; i++)
+        res->calibrated.muscles[i].joint = NULL; // the model (and its hinge binding) is gone
+    res->total_seconds = now() - t_start;
+    return rc;
+}
+
+void msyn_pipeline_result_free(msyn_pipeline_result *res)
+{
+    for (int s = 0; s < MSYN_PIPELINE_STAGES; s++)
+        free(res->stage[s].q);
+    free(res->C_adapted);
+    memset(res, 0, sizeof *res);
+}

@@ -1,0 +1,74 @@
+// The synergy-driven forward-dynamics pipeline (paper §2.4-2.6, fig. 6):
+// replay a recorded throw on the skeleton's muscle-driven arm from synergies,
+// in three stages — raw (default parameters, extracted C), calibrated (eq. 12)
+// and adapted (eq. 13, then eqs. 14-17 or activation dynamics in the loop) —
+// with r^2 and RMSE per DOF and the time each stage took.
+#ifndef MSYN_PIPELINE_H
+#define MSYN_PIPELINE_H
+
+#include <stddef.h>
+
+#include "adapt.h"
+#include "calibrate.h"
+#include "param_file.h"
+#include "throw_sim.h"
+
+enum { MSYN_PIPELINE_STAGES = 3 };
+
+/// What to replay and with what.
+typedef struct msyn_pipeline_input {
+    msyn_skeleton *skeleton;       ///< built, borrowed
+    int flexion_dof[3];            ///< its shoulder, elbow, wrist flexion DOF
+    const char *const *dof_names;  ///< the parameter file's names of those three joints
+    const msyn_signal *kinematics; ///< every DOF (rad/m), or NULL
+    const msyn_signal *kinematics_rate; ///< their rates, or NULL (differences are taken)
+    const double *target_time;     ///< n_target uniform sample times (s)
+    const double *target;          ///< n_target x 3 recorded flexion angles q_d (rad)
+    int n_target;
+    const msyn_param_set *params;  ///< initial muscle parameters (joints named, not bound)
+    const double *W;               ///< n_muscles x N, rows in the params' muscle order
+    int n_synergies;
+    const double *C_init;          ///< n_target x N extracted coefficients, aligned to the target
+    double dt;                     ///< simulation step (s)
+} msyn_pipeline_input;
+
+/// Stage settings. How W C drives the muscles is adapt.input at every stage:
+/// excitations through activation dynamics (msyn; EMG reflects neural drive,
+/// which activation lags) or activations as given (the paper).
+typedef struct msyn_pipeline_options {
+    msyn_calibrate_options calibrate;
+    msyn_adapt_options adapt;
+    int calibrate_off, adapt_off;  ///< skip a stage
+} msyn_pipeline_options;
+
+/// One stage's outcome.
+typedef struct msyn_stage {
+    char name[16];         ///< "raw", "calibrated", "adapted"
+    double r2[3];          ///< 1 - SS_res/SS_tot per DOF against q_d
+    double rmse_deg[3];
+    double seconds;
+    double *q;             ///< n_target x 3 simulated angles (rad)
+} msyn_stage;
+
+/// Everything the pipeline found (owned: msyn_pipeline_result_free).
+typedef struct msyn_pipeline_result {
+    int n_stages, n_target, n_synergies;
+    msyn_stage stage[MSYN_PIPELINE_STAGES];
+    msyn_param_set calibrated;     ///< P after calibration (the initial P if skipped)
+    double *C_adapted;             ///< n_target x N (C_init if adaptation is skipped)
+    double c_correlation;          ///< Pearson correlation of C_adapted with C_init
+    msyn_calibrate_result calib;
+    msyn_adapt_result adapt;
+    double total_seconds;
+} msyn_pipeline_result;
+
+/// Joint calibration, then the penalised adaptation with activation dynamics
+/// in the loop (msyn's default; see msyn_default_adapt_options for the paper's).
+msyn_pipeline_options msyn_default_pipeline_options(void);
+/// Run every stage; 0 or a negative code with a message (the stages done so far are kept).
+int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options *opt,
+                      msyn_pipeline_result *res, char *err, size_t err_len);
+/// Free a result's arrays.
+void msyn_pipeline_result_free(msyn_pipeline_result *res);
+
+#endif

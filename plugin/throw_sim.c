@@ -1,0 +1,169 @@
+#include "throw_sim.h"
+#include "kinematic_drive.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const msyn_model *model,
+                        char *err, size_t n)
+{
+    memset(sim, 0, sizeof *sim);
+    sim->def = *def;
+    msyn_skeleton *sk = def->skeleton;
+    if (def->n_target < 2)
+        return msyn_fail(err, n, MSYN_EINVAL, "target: %d samples, at least 2 needed", def->n_target);
+    double period = def->target_time[1] - def->target_time[0];
+    if (!(def->dt > 0.0) || !(period > 0.0))
+        return msyn_fail(err, n, MSYN_EINVAL, "time step %g s / control period %g s must be > 0",
+                         def->dt, period);
+    sim->steps_per_sample = (int)lround(period / def->dt);
+    if (sim->steps_per_sample < 1 || fabs(sim->steps_per_sample * def->dt - period) > 1e-9 * period)
+        return msyn_fail(err, n, MSYN_EINVAL, "time step %g s does not divide the control period %g s",
+                         def->dt, period);
+    for (int k = 2; k < def->n_target; k++)
+        if (fabs(def->target_time[k] - def->target_time[k - 1] - period) > 1e-6 * period)
+            return msyn_fail(err, n, MSYN_EINVAL, "target: sample %d is not %g s after the previous",
+                             k, period);
+    if (def->kinematics && def->kinematics->n_channels != sk->n_dof)
+        return msyn_fail(err, n, MSYN_EINVAL, "kinematics: %d channels, the skeleton has %d DOF",
+                         def->kinematics->n_channels, sk->n_dof);
+    sim->q = calloc((size_t)sk->n_dof, sizeof(double));
+    sim->qd = calloc((size_t)sk->n_dof, sizeof(double));
+    sim->q_lo = calloc((size_t)sk->n_dof, sizeof(double));
+    sim->start = msyn_snapshot_create(sk->node_body, sk->n_nodes, model);
+    sim->scratch = msyn_snapshot_create(sk->node_body, sk->n_nodes, model);
+    if (!sim->q || !sim->qd || !sim->q_lo || !sim->start || !sim->scratch) {
+        msyn_throw_sim_free(sim);
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    }
+    // every DOF but the three flexions follows the recorded motion
+    for (int d = 0; d < sk->n_dof; d++)
+        if (d != def->flexion_dof[0] && d != def->flexion_dof[1] && d != def->flexion_dof[2])
+            msyn_skeleton_set_kinematic(sk, d, 1);
+    const int all[3] = {1, 1, 1};
+    msyn_throw_sim_set_driven(sim, all);
+    return 0;
+}
+
+void msyn_throw_sim_free(msyn_throw_sim *sim)
+{
+    free(sim->q);
+    free(sim->qd);
+    free(sim->q_lo);
+    msyn_snapshot_destroy(sim->start);
+    msyn_snapshot_destroy(sim->scratch);
+    memset(sim, 0, sizeof *sim);
+}
+
+// Targets of every DOF at time t (the flexion DOF: q_d, interpolated in sample k's interval).
+static void targets(msyn_throw_sim *sim, int k, double t)
+{
+    const msyn_throw_def *d = &sim->def;
+    int nd = d->skeleton->n_dof;
+    if (d->kinematics) {
+        msyn_signal_at(d->kinematics, t, sim->q, &sim->cursor);
+        if (d->kinematics_rate) {
+            msyn_signal_at(d->kinematics_rate, t, sim->qd, &sim->cursor_rate);
+        } else { // central difference over one step
+            int c = sim->cursor;
+            msyn_signal_at(d->kinematics, t + d->dt, sim->qd, &c);
+            c = sim->cursor;
+            msyn_signal_at(d->kinematics, t - d->dt, sim->q_lo, &c);
+            for (int j = 0; j < nd; j++)
+                sim->qd[j] = (sim->qd[j] - sim->q_lo[j]) / (2 * d->dt);
+        }
+    }
+    int k1 = k + 1 < d->n_target ? k + 1 : k;
+    double period = d->target_time[1] - d->target_time[0];
+    double w = k1 > k ? (t - d->target_time[k]) / period : 0.0;
+    for (int j = 0; j < 3; j++) {
+        const double *a = d->target + 3 * k, *b = d->target + 3 * k1;
+        sim->q[d->flexion_dof[j]] = a[j] + w * (b[j] - a[j]);
+        sim->qd[d->flexion_dof[j]] = k1 > k ? (b[j] - a[j]) / period : 0.0;
+    }
+    msyn_skeleton_set_targets(d->skeleton, sim->q, sim->qd);
+}
+
+void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int driven[3])
+{
+    for (int j = 0; j < 3; j++) {
+        sim->muscle_driven[j] = driven[j] != 0;
+        msyn_skeleton_set_kinematic(sim->def.skeleton, sim->def.flexion_dof[j], !driven[j]);
+    }
+    // the start pose: every DOF at its first target, the flexion rates from the
+    // first interval, then recorded
+    msyn_skeleton *sk = sim->def.skeleton;
+    sim->cursor = sim->cursor_rate = 0;
+    targets(sim, 0, sim->def.target_time[0]);
+    msyn_skeleton_set_pose(sk, sim->q, sim->qd);
+    msyn_snapshot_save(sim->start, NULL);
+    sim->sample = 0;
+}
+
+void msyn_throw_sim_reset(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                          const double *c0, msyn_input_mode mode)
+{
+    msyn_snapshot_restore(sim->start, NULL);
+    msyn_state_reset(state);
+    if (c0) { // start in the steady state of the first coefficients
+        msyn_set_synergy_coeffs(model, state, c0, MSYN_INPUT_ACTIVATION);
+        if (mode == MSYN_INPUT_EXCITATION)
+            msyn_set_synergy_coeffs(model, state, c0, MSYN_INPUT_EXCITATION);
+    }
+    sim->sample = 0;
+    sim->cursor = sim->cursor_rate = 0;
+}
+
+int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                            const double *c, msyn_input_mode mode, double *q_end)
+{
+    const msyn_throw_def *d = &sim->def;
+    int k = sim->sample;
+    if (k + 1 >= d->n_target)
+        return MSYN_EINVAL;
+    msyn_set_synergy_coeffs(model, state, c, mode);
+    for (int s = 0; s < sim->steps_per_sample; s++) {
+        targets(sim, k, d->target_time[k] + s * d->dt);
+        msyn_skeleton_drive(d->skeleton, d->dt);
+        if (msyn_apply(model, state, d->dt))
+            return MSYN_EDIVERGED;
+        dWorldStep(d->skeleton->world, d->dt);
+    }
+    sim->sample = k + 1;
+    for (int j = 0; j < 3; j++) {
+        q_end[j] = dJointGetHingeAngle(d->skeleton->dof_joint[d->flexion_dof[j]]);
+        if (!isfinite(q_end[j]))
+            return MSYN_EDIVERGED;
+    }
+    return 0;
+}
+
+int msyn_throw_sim_run(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                       const double *C, msyn_input_mode mode, double *q_out)
+{
+    const msyn_throw_def *d = &sim->def;
+    int N = model->n_synergies;
+    msyn_throw_sim_reset(sim, model, state, C, mode);
+    for (int j = 0; j < 3; j++)
+        q_out[j] = d->target[j];
+    for (int k = 0; k + 1 < d->n_target; k++) {
+        int rc = msyn_throw_sim_interval(sim, model, state, C + (size_t)k * (size_t)N, mode,
+                                         q_out + 3 * (k + 1));
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+void msyn_throw_sim_save(msyn_throw_sim *sim, const msyn_state *state)
+{
+    msyn_snapshot_save(sim->scratch, state);
+    sim->saved_sample = sim->sample;
+}
+
+void msyn_throw_sim_restore(msyn_throw_sim *sim, msyn_state *state)
+{
+    msyn_snapshot_restore(sim->scratch, state);
+    sim->sample = sim->saved_sample;
+}

@@ -1,0 +1,65 @@
+// Whole-throw simulation on the skeleton, the unit of work of the pipeline's
+// optimizers: the three flexion DOF are muscle-driven (or follow the target
+// q_d, per DOF), every other DOF follows recorded kinematics, synergy
+// coefficients C(t) drive the muscles through A = W C. A rollout always starts
+// from the same snapshot (the first target sample's pose), so every
+// evaluation of a given input gives bit-identical results.
+#ifndef MSYN_THROW_SIM_H
+#define MSYN_THROW_SIM_H
+
+#include <stddef.h>
+
+#include "muscle_layer.h"
+#include "simulation.h"
+#include "skeleton.h"
+#include "snapshot.h"
+
+/// What to replay: a skeleton, its three flexion DOF, the recorded motion.
+typedef struct msyn_throw_def {
+    msyn_skeleton *skeleton;   ///< built, borrowed
+    int flexion_dof[3];        ///< DOF indices of shoulder, elbow, wrist flexion
+    const msyn_signal *kinematics;      ///< n_dof channels (rad/m), all DOF; may be NULL (zeros)
+    const msyn_signal *kinematics_rate; ///< their rates, or NULL (from differences of kinematics)
+    const double *target_time; ///< n_target sample times (s), uniform spacing = control period
+    const double *target;      ///< n_target x 3 flexion angles q_d (rad)
+    int n_target;
+    double dt;                 ///< simulation step (s), divides the control period
+} msyn_throw_def;
+
+/// A throw ready to be simulated again and again.
+typedef struct msyn_throw_sim {
+    msyn_throw_def def;
+    int steps_per_sample;      ///< control period / dt
+    msyn_snapshot *start;      ///< pose at target_time[0]
+    msyn_snapshot *scratch;    ///< for msyn_throw_sim_save/restore at an interval
+    double *q, *qd, *q_lo;     ///< n_dof scratch targets
+    int cursor, cursor_rate;
+    int muscle_driven[3];      ///< per flexion DOF: 1 muscle-driven, 0 follows q_d
+    int sample;                ///< index of the target sample the world is at
+    int saved_sample;          ///< sample of the scratch snapshot
+} msyn_throw_sim;
+
+/// Prepare (the skeleton is posed at the first sample and snapshotted). 0 or
+/// MSYN_EINVAL/MSYN_ENOMEM with a message.
+int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const msyn_model *model,
+                        char *err, size_t err_len);
+/// Free what init made.
+void msyn_throw_sim_free(msyn_throw_sim *sim);
+/// Which flexion DOF the muscles drive (the others follow q_d kinematically).
+void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int driven[3]);
+/// Back to the first sample: bodies, and the muscle state at rest with activations W c0.
+void msyn_throw_sim_reset(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                          const double *c0, msyn_input_mode mode);
+/// Advance one control interval holding coefficients c; q_end (3) gets the
+/// flexion angles at the next sample. MSYN_EDIVERGED on a non-finite state.
+int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                            const double *c, msyn_input_mode mode, double *q_end);
+/// Reset, then run every interval with C (n_target x N, row k held over
+/// interval k); q_out (n_target x 3) gets the flexion angles at each sample.
+int msyn_throw_sim_run(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                       const double *C, msyn_input_mode mode, double *q_out);
+/// Record the world and state at the current sample / go back to it.
+void msyn_throw_sim_save(msyn_throw_sim *sim, const msyn_state *state);
+void msyn_throw_sim_restore(msyn_throw_sim *sim, msyn_state *state);
+
+#endif
