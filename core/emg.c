@@ -260,9 +260,13 @@ int msyn_emg_envelope(const msyn_emg_def *d, const double *x, int n, double fs, 
     if ((rc = msyn_filtfilt(&lp, env, n, env, err, en)))
         return rc;
     // The low-pass rings slightly below zero after quiet stretches; an envelope is >= 0.
-    for (int i = 0; i < n; i++)
+    for (int i = 0; i < n; i++) {
+        if (!isfinite(env[i])) // finite input near DBL_MAX can overflow in the filters
+            return msyn_fail(err, en, MSYN_EINVAL,
+                             "the envelope overflows at sample %d (amplitudes too large)", i + 1);
         if (env[i] < 0.0)
             env[i] = 0.0;
+    }
     return 0;
 }
 

@@ -491,6 +491,7 @@ int msyn_cmd_extract(int argc, char **argv)
             if (!envelope && msyn_emg_envelope(&ed, x, nr, tr[i].fs, x, err, sizeof err)) {
                 fprintf(stderr, "msyn extract: %s: %s\n", emg[i], err);
                 free(x);
+                status = MSYN_EXIT_BAD_INPUT; // the recording's fault (e.g. amplitudes overflow)
                 goto done;
             }
             double *dst = A + (size_t)c * total + off;

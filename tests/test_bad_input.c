@@ -165,6 +165,13 @@ static const bad_case cases[] = {
     {"extract --emg $D/e.csv --out $D/out", "samples must be evenly spaced", {{"e.csv", emg_uneven}}},
     {"extract --emg $D/e.csv --out $D/out", "the zero-phase band-pass needs more than 27",
      {{"e.csv", emg_short}}},
+    {"extract --emg $D/e.csv --out $D/out", "e.csv: the envelope overflows at sample",
+     {{"e.csv", "time_s,a\n0,1e308\n0.0005,-1e308\n0.001,1e308\n0.0015,-1e308\n0.002,1e308\n"
+                "0.0025,-1e308\n0.003,1e308\n0.0035,-1e308\n0.004,1e308\n0.0045,-1e308\n"
+                "0.005,1e308\n0.0055,-1e308\n0.006,1e308\n0.0065,-1e308\n0.007,1e308\n"
+                "0.0075,-1e308\n0.008,1e308\n0.0085,-1e308\n0.009,1e308\n0.0095,-1e308\n"
+                "0.01,1e308\n0.0105,-1e308\n0.011,1e308\n0.0115,-1e308\n0.012,1e308\n"
+                "0.0125,-1e308\n0.013,1e308\n0.0135,-1e308\n0.014,1e308\n0.0145,-1e308\n"}}},
     {"extract --emg $D/e.csv --out $D/out --envelope", "negative envelope value",
      {{"e.csv", "time_s,a,b\n0,0.1,0.2\n0.01,-0.1,0.2\n0.02,0.1,0.2\n"}}},
     {"extract --emg $D/e.csv --out $D/out --channels a,zz", "no channel or muscle named 'zz'",

@@ -166,6 +166,11 @@ static void bad_arguments(void **s)
     msyn_emg_def d = msyn_default_emg_def();
     assert_int_equal(msyn_emg_envelope(&d, x, 64, 500.0, y, err, sizeof err), MSYN_EINVAL);
     assert_non_null(strstr(err, "1000 Hz"));
+    // finite but huge amplitudes overflow the filters: refused, not a NaN envelope
+    for (int i = 0; i < 64; i++)
+        x[i] = i % 2 ? 1e308 : -1e308;
+    assert_int_equal(msyn_emg_envelope(&d, x, 64, 2000.0, y, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "envelope overflows"));
 }
 
 static void normalise_resample_concat(void **s)
