@@ -125,6 +125,10 @@ $(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a
 	@echo "  LD      $@"
 	@$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
+# The bundled recorded twin (seed 1), regenerated bit-identically.
+data: $(BUILD)/msyn
+	$(BUILD)/msyn twin --seed 1 --out models/data/twin
+
 bench: $(BENCH)
 	$(BENCH) --json $(BUILD)/bench.json --cflags "$(OPT) $(SANFLAGS)"
 

@@ -1,5 +1,8 @@
 #include "calibrate.h"
 
+#include "emg.h"
+#include "synergy.h"
+
 #include <math.h>
 #include <nlopt.h>
 #include <stdlib.h>
@@ -9,7 +12,7 @@ msyn_calibrate_options msyn_default_calibrate_options(void)
 {
     return (msyn_calibrate_options){.mode = MSYN_CALIBRATE_JOINT, .f0_range = {0.25, 4.0},
                                     .r_range = {0.5, 2.0}, .q_rest_span = M_PI / 2,
-                                    .max_evals = 1500, .xtol_rel = 1e-4,
+                                    .max_evals = 1500, .xtol_rel = 1e-4, .torque_fit_evals = 4000,
                                     .input = MSYN_INPUT_ACTIVATION};
 }
 
@@ -45,6 +48,10 @@ typedef struct problem {
     double *q_out;
     int evals;
     double best;
+    // inverse-dynamics fit (NULL when not used): per sample k the smoothed target
+    // angles and rates, the required torques and each muscle's activation
+    const double *fit_q, *fit_qd, *fit_tau, *fit_act;
+    double fit_w[3];
 } problem;
 
 // x in [0, 1]^n: per muscle (log F0, l_mr/l_o, log |r|), then per DOF q_r.
@@ -101,11 +108,39 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
     return c;
 }
 
-static int solve(problem *p, msyn_calibrate_result *res, char *err, size_t n)
+// Inverse-dynamics objective: muscle torques at the recorded motion against the
+// torques that motion needs, each DOF weighted by 1/variance. No simulation.
+static double torque_objective(unsigned n, const double *x, double *grad, void *data)
+{
+    (void)n;
+    (void)grad;
+    problem *p = data;
+    apply(p, x);
+    int T = p->sim->def.n_target, M = p->model->n_muscles;
+    double c = 0.0;
+    for (int k = 0; k < T; k++) {
+        double tau[3] = {0, 0, 0};
+        for (int i = 0; i < M; i++) {
+            int j = p->muscle_dof[i];
+            if (p->driven[j])
+                tau[j] += msyn_mt_evaluate(&p->model->params[i], p->fit_act[(size_t)k * (size_t)M + (size_t)i],
+                                           p->fit_q[3 * k + j], p->fit_qd[3 * k + j]).torque;
+        }
+        for (int j = 0; j < 3; j++)
+            if (p->driven[j]) {
+                double e = tau[j] - p->fit_tau[3 * k + j];
+                c += p->fit_w[j] * e * e;
+            }
+    }
+    p->evals++;
+    return isfinite(c) ? c / T : 1e12;
+}
+
+static int solve(problem *p, double *x, nlopt_func f, int max_evals, msyn_calibrate_result *res,
+                 char *err, size_t n)
 {
     unsigned dim = (unsigned)(3 * p->n_muscles + p->n_dofs);
-    double x[64], lo[64], hi[64];
-    initial_x(p, x);
+    double lo[64], hi[64];
     for (unsigned i = 0; i < dim; i++)
         lo[i] = 0.0, hi[i] = 1.0;
     nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, dim);
@@ -113,12 +148,13 @@ static int solve(problem *p, msyn_calibrate_result *res, char *err, size_t n)
         return msyn_fail(err, n, MSYN_ENOMEM, "calibrate: cannot create the optimizer");
     nlopt_set_lower_bounds(o, lo);
     nlopt_set_upper_bounds(o, hi);
-    nlopt_set_min_objective(o, objective, p);
-    nlopt_set_maxeval(o, p->opt->max_evals);
+    nlopt_set_min_objective(o, f, p);
+    nlopt_set_maxeval(o, max_evals);
     nlopt_set_xtol_rel(o, p->opt->xtol_rel);
     nlopt_set_initial_step1(o, 0.1);
-    double f;
-    nlopt_result r = nlopt_optimize(o, x, &f);
+    double fx;
+    p->evals = 0;
+    nlopt_result r = nlopt_optimize(o, x, &fx);
     nlopt_destroy(o);
     res->nlopt_status = (int)r;
     res->evals += p->evals;
@@ -126,6 +162,79 @@ static int solve(problem *p, msyn_calibrate_result *res, char *err, size_t n)
         return msyn_fail(err, n, MSYN_EOPTIM, "calibrate: NLopt failed (%d)", (int)r);
     apply(p, x); // the model keeps the best point NLopt returned
     return 0;
+}
+
+// What the inverse-dynamics fit needs, computed once.
+typedef struct fit_data {
+    double *q, *qd, *tau, *act; // n_target x 3, x 3, x 3, x n_muscles
+    double w[3];
+} fit_data;
+
+static void free_fit(fit_data *f)
+{
+    free(f->q), free(f->qd), free(f->tau), free(f->act);
+}
+
+static int make_fit(fit_data *f, msyn_throw_sim *sim, const msyn_model *model, const double *C,
+                    msyn_input_mode mode)
+{
+    const msyn_throw_def *d = &sim->def;
+    int T = d->n_target, M = model->n_muscles, N = model->n_synergies;
+    f->q = malloc(sizeof(double) * 3 * (size_t)T);
+    f->qd = malloc(sizeof(double) * 3 * (size_t)T);
+    f->tau = malloc(sizeof(double) * 3 * (size_t)T);
+    f->act = malloc(sizeof(double) * (size_t)T * (size_t)M);
+    double *col = malloc(sizeof(double) * (size_t)T), *u = malloc(sizeof(double) * (size_t)M);
+    if (!f->q || !f->qd || !f->tau || !f->act || !col || !u) {
+        free(col), free(u);
+        return MSYN_ENOMEM;
+    }
+    // the target smoothed (zero-phase 10 Hz low-pass) so that its accelerations mean something
+    double period = d->target_time[1] - d->target_time[0];
+    msyn_iir lp;
+    int smooth = msyn_butter(4, MSYN_BUTTER_LOWPASS, 10.0, 0.0, 1.0 / period, &lp, NULL, 0) == 0 &&
+                 T > msyn_filtfilt_padlen(&lp);
+    for (int j = 0; j < 3; j++) {
+        for (int k = 0; k < T; k++)
+            col[k] = d->target[3 * k + j];
+        if (smooth)
+            msyn_filtfilt(&lp, col, T, col, NULL, 0);
+        for (int k = 0; k < T; k++)
+            f->q[3 * k + j] = col[k];
+    }
+    for (int k = 0; k < T; k++)
+        for (int j = 0; j < 3; j++) {
+            int a = k > 0 ? k - 1 : 0, b = k + 1 < T ? k + 1 : T - 1;
+            f->qd[3 * k + j] = (f->q[3 * b + j] - f->q[3 * a + j]) / ((b - a) * period);
+        }
+    int rc = msyn_throw_sim_required_torques(sim, f->q, f->tau);
+    // activations along the throw: W c as given, or through eq. 11 step by step
+    double e[64] = {0}, act[64] = {0};
+    msyn_synergy_map(model->W, M, N, C, u);
+    for (int i = 0; i < M && i < 64; i++)
+        e[i] = act[i] = u[i];
+    for (int k = 0; k < T; k++) {
+        if (k > 0)
+            msyn_synergy_map(model->W, M, N, C + (size_t)(k - 1) * (size_t)N, u);
+        for (int i = 0; i < M && i < 64; i++) {
+            if (mode == MSYN_INPUT_ACTIVATION)
+                act[i] = k > 0 ? u[i] : act[i];
+            else
+                for (int s = 0; k > 0 && s < sim->steps_per_sample; s++)
+                    msyn_activation_step(&model->activation, u[i], d->dt, &e[i], &act[i]);
+            f->act[(size_t)k * (size_t)M + (size_t)i] = act[i];
+        }
+    }
+    for (int j = 0; j < 3; j++) {
+        double m = 0, v = 0;
+        for (int k = 0; k < T; k++)
+            m += f->tau[3 * k + j] / T;
+        for (int k = 0; k < T; k++)
+            v += (f->tau[3 * k + j] - m) * (f->tau[3 * k + j] - m) / T;
+        f->w[j] = 1.0 / (v + 1e-6);
+    }
+    free(col), free(u);
+    return rc;
 }
 
 int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, const double *C,
@@ -141,7 +250,12 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
     const int all[3] = {1, 1, 1};
     msyn_throw_sim_set_driven(sim, all);
     res->cost_initial = msyn_throw_cost(sim, model, state, C, opt->input, all, q_out);
-    int rc = 0;
+    fit_data fit = {0};
+    int rc = opt->torque_fit_evals > 0 ? make_fit(&fit, sim, model, C, opt->input) : 0;
+    if (rc) {
+        free(q_out);
+        return msyn_fail(err, n, rc, "calibrate: the inverse-dynamics replay failed");
+    }
     int rounds = opt->mode == MSYN_CALIBRATE_JOINT ? 1 : 3;
     for (int round = 0; round < rounds && !rc; round++) {
         problem p = {.sim = sim, .model = model, .state = state, .C = C, .opt = opt,
@@ -163,8 +277,23 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
                 p.n_dofs++;
             }
         msyn_throw_sim_set_driven(sim, p.driven);
-        rc = solve(&p, res, err, n);
+        double x[64], x_fit[64];
+        initial_x(&p, x);
+        if (fit.tau) {
+            // start from the better (in whole-throw terms) of the initial guess and
+            // the inverse-dynamics fit
+            p.fit_q = fit.q, p.fit_qd = fit.qd, p.fit_tau = fit.tau, p.fit_act = fit.act;
+            memcpy(p.fit_w, fit.w, sizeof p.fit_w);
+            memcpy(x_fit, x, sizeof x);
+            rc = solve(&p, x_fit, torque_objective, opt->torque_fit_evals, res, err, n);
+            double c0 = objective(0, x, NULL, &p), c1 = rc ? INFINITY : objective(0, x_fit, NULL, &p);
+            if (c1 < c0)
+                memcpy(x, x_fit, sizeof x);
+        }
+        if (!rc)
+            rc = solve(&p, x, objective, opt->max_evals, res, err, n);
     }
+    free_fit(&fit);
     msyn_throw_sim_set_driven(sim, all);
     res->cost_final = msyn_throw_cost(sim, model, state, C, opt->input, all, q_out);
     free(q_out);

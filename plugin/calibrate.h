@@ -3,7 +3,12 @@
 // simulations driven by fixed synergies, within eq. 12's bounds (moment-arm
 // sign fixed by the muscle's action). NLopt's BOBYQA (Powell): bounded,
 // derivative-free, built for smooth noise-free objectives such as a
-// deterministic simulation, and frugal in evaluations.
+// deterministic simulation, and frugal in evaluations. Forward-dynamics error
+// surfaces are rugged (a small change early in a throw moves everything
+// after it), so the search starts from an inverse-dynamics fit: the torques
+// that make the arm follow the (smoothed) target exactly are measured once by a
+// servo'd replay, and P is first fitted so the muscles' torques at the recorded
+// motion match them — thousands of cheap evaluations, no simulation.
 #ifndef MSYN_CALIBRATE_H
 #define MSYN_CALIBRATE_H
 
@@ -21,7 +26,8 @@ typedef struct msyn_calibrate_options {
     double f0_range[2];    ///< F0 within these multiples of its initial value
     double r_range[2];     ///< |r| within these multiples of its initial value
     double q_rest_span;    ///< q_r within +- this (rad) of its initial value, and [-pi, pi]
-    int max_evals;         ///< per optimisation
+    int max_evals;         ///< per whole-throw optimisation
+    int torque_fit_evals;  ///< inverse-dynamics fit first (see msyn_calibrate), 0 = off
     double xtol_rel;       ///< stop when a step changes every scaled variable by less
     msyn_input_mode input; ///< how W C drives the muscles
     /// Called after each evaluation with the DOF (-1 joint), count and best cost.

@@ -167,3 +167,76 @@ void msyn_throw_sim_restore(msyn_throw_sim *sim, msyn_state *state)
     msyn_snapshot_restore(sim->scratch, state);
     sim->sample = sim->saved_sample;
 }
+
+int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double *tau)
+{
+    msyn_throw_def *d = &sim->def;
+    const double *saved = d->target;
+    int driven[3], all[3] = {1, 1, 1};
+    memcpy(driven, sim->muscle_driven, sizeof driven);
+    d->target = q;
+    // The flexions stay dynamic (marking them kinematic would make the whole arm
+    // an ODE kinematic body, which feels no torque): their own motors servo them
+    // along q, stops off, and the motors' torques are what the muscles must give.
+    msyn_throw_sim_set_driven(sim, all);
+    msyn_snapshot_restore(sim->start, NULL);
+    sim->cursor = sim->cursor_rate = 0;
+    dJointFeedback fb[3];
+    dJointFeedback *old[3];
+    dJointID h[3];
+    double lo[3], hi[3];
+    for (int j = 0; j < 3; j++) {
+        h[j] = d->skeleton->dof_joint[d->flexion_dof[j]];
+        old[j] = dJointGetFeedback(h[j]);
+        dJointSetFeedback(h[j], &fb[j]);
+        lo[j] = dJointGetHingeParam(h[j], dParamLoStop);
+        hi[j] = dJointGetHingeParam(h[j], dParamHiStop);
+        dJointSetHingeParam(h[j], dParamLoStop, -dInfinity);
+        dJointSetHingeParam(h[j], dParamHiStop, dInfinity);
+        dJointSetHingeParam(h[j], dParamFMax, 1e5);
+    }
+    int rc = 0;
+    for (int k = 0; k + 1 < d->n_target && !rc; k++) {
+        double acc[3] = {0, 0, 0};
+        for (int s = 0; s < sim->steps_per_sample; s++) {
+            targets(sim, k, d->target_time[k] + s * d->dt);
+            msyn_skeleton_drive(d->skeleton, d->dt);
+            for (int j = 0; j < 3; j++) { // dead-beat velocity servo, as for kinematic DOF
+                int dof = d->flexion_dof[j];
+                double v = sim->qd[dof] + (sim->q[dof] + sim->qd[dof] * d->dt -
+                                           dJointGetHingeAngle(h[j])) / d->dt;
+                dJointSetHingeParam(h[j], dParamVel, v);
+            }
+            dWorldStep(d->skeleton->world, d->dt);
+            for (int j = 0; j < 3; j++) {
+                // the motor's torque about the axis: body 1's constraint torque less
+                // the moment of the anchor force about its centre
+                dVector3 a, p;
+                dJointGetHingeAxis(h[j], a);
+                dJointGetHingeAnchor(h[j], p);
+                const dReal *c = dBodyGetPosition(dJointGetBody(h[j], 0));
+                double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, *f = fb[j].f1;
+                double m[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
+                               r[0] * f[1] - r[1] * f[0]};
+                acc[j] += (fb[j].t1[0] - m[0]) * a[0] + (fb[j].t1[1] - m[1]) * a[1] +
+                          (fb[j].t1[2] - m[2]) * a[2];
+            }
+        }
+        for (int j = 0; j < 3; j++) {
+            tau[3 * (k + 1) + j] = acc[j] / sim->steps_per_sample;
+            if (!isfinite(tau[3 * (k + 1) + j]))
+                rc = MSYN_EDIVERGED;
+        }
+    }
+    for (int j = 0; j < 3; j++) {
+        tau[j] = tau[3 + j];
+        dJointSetFeedback(h[j], old[j]);
+        dJointSetHingeParam(h[j], dParamFMax, 0.0);
+        dJointSetHingeParam(h[j], dParamVel, 0.0);
+        dJointSetHingeParam(h[j], dParamLoStop, lo[j]);
+        dJointSetHingeParam(h[j], dParamHiStop, hi[j]);
+    }
+    d->target = saved;
+    msyn_throw_sim_set_driven(sim, driven);
+    return rc;
+}

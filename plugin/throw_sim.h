@@ -58,6 +58,11 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
 /// interval k); q_out (n_target x 3) gets the flexion angles at each sample.
 int msyn_throw_sim_run(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                        const double *C, msyn_input_mode mode, double *q_out);
+/// Inverse dynamics by replay: the torques (N m, on the distal body about each
+/// flexion axis) that make the arm follow q (n_target x 3, rad) with no muscle,
+/// measured at the flexion hinges' servos and averaged over each interval
+/// (tau[k] over the interval ending at sample k; tau[0] = tau[1]).
+int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double *tau);
 /// Record the world and state at the current sample / go back to it.
 void msyn_throw_sim_save(msyn_throw_sim *sim, const msyn_state *state);
 void msyn_throw_sim_restore(msyn_throw_sim *sim, msyn_state *state);
