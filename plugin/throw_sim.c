@@ -132,8 +132,10 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
     }
     sim->sample = k + 1;
     for (int j = 0; j < 3; j++) {
-        q_end[j] = dJointGetHingeAngle(d->skeleton->dof_joint[d->flexion_dof[j]]);
-        if (!isfinite(q_end[j]))
+        dJointID h = d->skeleton->dof_joint[d->flexion_dof[j]];
+        q_end[j] = dJointGetHingeAngle(h);
+        // no arm turns at 100 rad/s (5700 deg/s): past that the simulation has diverged
+        if (!isfinite(q_end[j]) || !(fabs(dJointGetHingeAngleRate(h)) < 100.0))
             return MSYN_EDIVERGED;
     }
     return 0;
