@@ -12,7 +12,8 @@ static void help(FILE *fp)
             "usage: msyn pipeline --target T.csv (--emg E.csv [--channels CH=m1,...] |\n"
             "                     --synergies W.csv --coeffs C.csv) [--kinematics K.csv | --bvh F.bvh]\n"
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
-            "                     [--params P.json] [--synergy-count N] --out DIR [--report FILE.json]\n\n"
+            "                     [--params P.json] [--synergy-count N] [--hold-arm] --out DIR\n"
+            "                     [--report FILE.json]\n\n"
             "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
             "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
             "per-interval C(t) adaptation (eq. 13); r2 and RMSE per DOF at each stage.\n"
@@ -28,6 +29,8 @@ static void help(FILE *fp)
             "                      stretched onto the target window\n"
             "  --kinematics K.csv  the other DOF (columns <dof>_deg, root_t?_m) covering the target\n"
             "  --bvh F.bvh         or: follow every other DOF of this CMU BVH (target time 0 = frame 1)\n"
+            "  --hold-arm          hold the right arm's abduction, rotation, pronation and wrist\n"
+            "                      deviation at their first value instead of following them\n"
             "  --from S, --to S    window of the target (s)\n"
             "  --mode joint        calibrate the three DOF together (default); per-dof: one at a\n"
             "                      time, the others following the target (the paper)\n"
@@ -44,7 +47,7 @@ static void help(FILE *fp)
 int msyn_cmd_pipeline(int argc, char **argv)
 {
     msyn_job job = msyn_default_job("pipeline");
-    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT };
+    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD };
     static const struct option opts[] = {
         {"target", required_argument, 0, 't'},     {"emg", required_argument, 0, 'e'},
         {"channels", required_argument, 0, O_CHANNELS}, {"synergies", required_argument, 0, 'w'},
@@ -53,7 +56,8 @@ int msyn_cmd_pipeline(int argc, char **argv)
         {"to", required_argument, 0, 'T'},         {"mode", required_argument, 0, 'm'},
         {"adapt", required_argument, 0, O_ADAPT},  {"params", required_argument, 0, 'p'},
         {"synergy-count", required_argument, 0, O_COUNT}, {"out", required_argument, 0, 'o'},
-        {"report", required_argument, 0, 'r'},     {"help", no_argument, 0, 'h'},
+        {"report", required_argument, 0, 'r'},     {"hold-arm", no_argument, 0, O_HOLD},
+        {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
     long v;
@@ -69,6 +73,7 @@ int msyn_cmd_pipeline(int argc, char **argv)
         case 'p': job.params = optarg; break;
         case 'o': job.out = optarg; break;
         case 'r': job.report = optarg; break;
+        case O_HOLD: job.hold_arm = 1; break;
         case 'f':
             if (msyn_cli_double("pipeline", "from", optarg, &job.from))
                 return MSYN_EXIT_BAD_INPUT;

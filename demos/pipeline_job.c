@@ -149,10 +149,23 @@ static int load_target(const msyn_job *job, inputs *in)
     return 0;
 }
 
+// The right arm's DOF other than the flexions (shoulder abduction and rotation,
+// pronation, wrist deviation).
+static const char *const arm_others[4] = {"r_shoulder_abduction", "r_shoulder_internal_rotation",
+                                          "r_elbow_pronation", "r_wrist_radial_deviation"};
+
 // Kinematics at the simulation rate from samples (n x n_dof at times ts, which
 // must cover the target window), by a cubic spline with exact rates.
-static int spline_kinematics(inputs *in, const double *ts, const double *vals, int n)
+static int spline_kinematics(inputs *in, const double *ts, double *vals, int n, int hold_arm)
 {
+    for (int h = 0; hold_arm && h < 4; h++) { // held at their value at the window's start
+        int d = msyn_skeleton_find_dof(in->sk, arm_others[h]), i0 = 0;
+        while (i0 + 1 < n && ts[i0 + 1] <= 0.0)
+            i0++;
+        for (int i = 0; i < n; i++)
+            vals[(size_t)i * (size_t)in->sk->n_dof + (size_t)d] =
+                vals[(size_t)i0 * (size_t)in->sk->n_dof + (size_t)d];
+    }
     int nd = in->sk->n_dof;
     double span = in->t[in->n_target - 1];
     in->n_k = (int)lround(span / sim_dt) + 1;
@@ -223,7 +236,7 @@ static int load_kinematics_csv(const msyn_job *job, inputs *in)
             vals[(size_t)r * (size_t)nd + (size_t)dof[c]] =
                 t.data[(size_t)r * (size_t)t.n_cols + (size_t)c] * scale[c];
     }
-    int rc = spline_kinematics(in, ts, vals, t.n_rows);
+    int rc = spline_kinematics(in, ts, vals, t.n_rows, job->hold_arm);
     free(ts), free(vals), free(dof), free(scale), msyn_table_free(&t);
     return rc ? MSYN_EXIT_INTERNAL : 0;
 }
@@ -259,7 +272,7 @@ static int load_kinematics_bvh(const msyn_job *job, inputs *in)
     msyn_mocap_dofs(&mc, f0, f1, q);
     for (int f = 0; f < nf; f++)
         ts[f] = (f0 + f - 1) * ft - t0;
-    int rc = spline_kinematics(in, ts, q, nf);
+    int rc = spline_kinematics(in, ts, q, nf, job->hold_arm);
     free(q), free(ts);
     msyn_bvh_free(&bvh);
     return rc ? MSYN_EXIT_INTERNAL : 0;
