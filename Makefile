@@ -120,10 +120,10 @@ test: $(TESTS) $(BUILD)/msyn $(BUILD)/embed
 demo: $(BUILD)/msyn
 	$(BUILD)/msyn demo --out out/demo
 
-$(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a
+$(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@mkdir -p $(dir $@)
 	@echo "  LD      $@"
-	@$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(PKG_LIBS)
+	@$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
 # The bundled recorded twin (seed 1), regenerated bit-identically.
 data: $(BUILD)/msyn

@@ -563,7 +563,7 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
             p[j] = (msyn_panel){title[j], "time (s)", "c", ser + 2 * j, 2};
         }
         rc = msyn_plot_lines(msyn_cli_path(path, sizeof path, job->out, "coefficients.png"), 900,
-                             170 * np + 60, p, np, 1, err, sizeof err);
+                             220 * np + 60, p, np, 1, err, sizeof err);
     }
     // fig. 7: W, one bar panel per synergy
     if (!rc && in->W_all) {
@@ -759,6 +759,8 @@ int msyn_job_run(const msyn_job *job)
         status = bad(job, "the pipeline's arm needs six muscles m1..m6");
     if (!status) {
         in.sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+        if (in.sk) // nothing is drawn or collided while replaying: pose only what the arm feels
+            in.sk->lazy_kinematic = !in.sk->geom;
         if (!in.sk)
             status = MSYN_EXIT_INTERNAL, fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
         for (int j = 0; !status && j < 3; j++)
@@ -791,14 +793,14 @@ int msyn_job_run(const msyn_job *job)
     int rc = msyn_pipeline_run(&pin, &opt, &res, err, sizeof err);
     if (isatty(2))
         fprintf(stderr, "\r%78s\r", "");
-    if (res.n_stages > 0)
+    if (res.n_stages > 0 && (!job->quiet || rc))
         print_table(&in, &res, job);
     if (rc) {
         fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
         status = rc == MSYN_EDIVERGED || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
     } else if (write_outputs(job, &in, &res) || write_report(job, &in, &res) || figures(job, &in, &res)) {
         status = MSYN_EXIT_INTERNAL;
-    } else {
+    } else if (!job->quiet) {
         printf("wrote %s/ (report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv, "
                "params_calibrated.json, figures)\n", job->out);
     }

@@ -24,7 +24,8 @@ static void begin(const char *tmp, int width, int height, int cols, int rows)
         plscol0(FIRST_COLOR + i, palette[i][0], palette[i][1], palette[i][2]);
     plssub(cols, rows);
     plinit();
-    plschr(0.0, 0.9);
+    // characters shrink with the number of rows so labels and titles never collide
+    plschr(0.0, rows > 3 ? 0.9 * 3.0 / rows + 0.1 : 0.9);
 }
 
 static int finish(const char *tmp, const char *path, char *err, size_t n)

@@ -77,15 +77,18 @@ int msyn_simulate(const msyn_model *m, msyn_state *st, msyn_rig *rig, const msyn
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "t = %.4f s: a muscle force is not finite", t);
             break;
         }
+        int worst = -1; // the DOF furthest past the bound (or not finite) is the one named
+        double worst_rate = 0.0;
         for (int k = 0; k < rig->n_dofs; k++) {
             double q = dJointGetHingeAngle(rig->dof[k]), qd = dJointGetHingeAngleRate(rig->dof[k]);
-            if (!isfinite(q) || !isfinite(qd) || fabs(qd) > o->max_rate) {
-                rc = msyn_fail(err, n, MSYN_EDIVERGED,
-                               "t = %.4f s: joint %s diverged (rate %g rad/s, bound %g)", t,
-                               rig->dof_name[k] ? rig->dof_name[k] : "?", qd, o->max_rate);
-                break;
-            }
+            double over = isfinite(q) && isfinite(qd) ? fabs(qd) : INFINITY;
+            if (over > o->max_rate && (worst < 0 || over > fabs(worst_rate)))
+                worst = k, worst_rate = isfinite(over) ? qd : NAN;
         }
+        if (worst >= 0)
+            rc = msyn_fail(err, n, MSYN_EDIVERGED,
+                           "t = %.4f s: joint %s diverged (rate %g rad/s, bound %g)", t,
+                           rig->dof_name[worst] ? rig->dof_name[worst] : "?", worst_rate, o->max_rate);
         if (rc)
             break;
         // outputs at t describe the state msyn_apply just read and computed

@@ -94,6 +94,7 @@ int main(int argc, char **argv)
     bench_muscle();
     bench_synergy();
     bench_skeleton();
+    bench_pipeline();
     if (json) {
         // Written beside the final name, then renamed: a reader never sees half a file.
         char tmp[4096];

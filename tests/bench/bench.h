@@ -15,5 +15,6 @@ void bench_report(const char *name, double value, const char *unit, const char *
 void bench_muscle(void);
 void bench_synergy(void);
 void bench_skeleton(void);
+void bench_pipeline(void);
 
 #endif
