@@ -1,4 +1,5 @@
 #include "bvh.h"
+#include "text_file.h"
 #include "errors.h"
 #include "rotation.h"
 
@@ -296,32 +297,11 @@ out:
 int msyn_bvh_read(const char *path, msyn_bvh *b, char *err, size_t n)
 {
     memset(b, 0, sizeof *b);
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return msyn_fail(err, n, MSYN_EIO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    for (size_t got; buf && (got = fread(buf + len, 1, cap - len - 1, fp)) > 0;) {
-        len += got;
-        if (cap - len < 2) {
-            char *nb = realloc(buf, cap *= 2);
-            if (!nb)
-                free(buf);
-            buf = nb;
-        }
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (!buf || bad) {
-        free(buf);
-        return msyn_fail(err, n, MSYN_EIO, "%s: read failed", path);
-    }
-    buf[len] = '\0';
-    if (memchr(buf, '\0', len)) {
-        free(buf);
-        return msyn_fail(err, n, MSYN_EPARSE, "%s: binary data (NUL byte), not a BVH file", path);
-    }
-    int rc = msyn_bvh_parse(buf, path, b, err, n);
+    int rc;
+    char *buf = msyn_read_text_file(path, "BVH", err, n, &rc);
+    if (!buf)
+        return rc;
+    rc = msyn_bvh_parse(buf, path, b, err, n);
     free(buf);
     return rc;
 }

@@ -1,46 +1,13 @@
 #include "csv_table.h"
 #include "atomic_write.h"
 #include "errors.h"
+#include "text_file.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static char *read_all(const char *path, char *err, size_t n, int *rc)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        *rc = msyn_fail(err, n, MSYN_EIO, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    for (size_t got; buf && (got = fread(buf + len, 1, cap - len - 1, fp)) > 0;) {
-        len += got;
-        if (cap - len < 2) {
-            char *nb = realloc(buf, cap *= 2);
-            if (!nb)
-                free(buf);
-            buf = nb;
-        }
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (!buf || bad) {
-        free(buf);
-        *rc = msyn_fail(err, n, MSYN_EIO, "%s: read failed", path);
-        return NULL;
-    }
-    buf[len] = '\0';
-    if (memchr(buf, '\0', len)) {
-        free(buf);
-        *rc = msyn_fail(err, n, MSYN_EPARSE, "%s: binary data (NUL byte), not a CSV file", path);
-        return NULL;
-    }
-    return buf;
-}
 
 // Split s in place at commas; trims blanks and a trailing CR. Returns the cell count.
 static int split(char *s, char **cells, int max)
@@ -127,7 +94,7 @@ int msyn_table_read(const char *path, int with_labels, msyn_table *t, char *err,
 {
     memset(t, 0, sizeof *t);
     int rc = 0;
-    char *buf = read_all(path, err, n, &rc);
+    char *buf = msyn_read_text_file(path, "CSV", err, n, &rc);
     if (!buf)
         return rc;
     char *line = buf, *next;

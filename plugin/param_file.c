@@ -1,5 +1,6 @@
 #include "param_file.h"
 #include "atomic_write.h"
+#include "text_file.h"
 
 #include <errno.h>
 #include <json.h>
@@ -28,28 +29,6 @@ void msyn_param_set_copy(msyn_param_set *dst, const msyn_param_set *src)
     memcpy(dst, src, sizeof *dst);
     for (int i = 0; i < dst->n_muscles; i++)
         dst->muscles[i].name = dst->names[i];
-}
-
-static char *slurp(const char *path, char *err, size_t n, int *rc)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        *rc = msyn_fail(err, n, MSYN_EIO, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    fseek(fp, 0, SEEK_END);
-    long len = ftell(fp);
-    rewind(fp);
-    char *buf = len >= 0 ? malloc((size_t)len + 1) : NULL;
-    if (!buf || fread(buf, 1, (size_t)len, fp) != (size_t)len) {
-        free(buf);
-        fclose(fp);
-        *rc = msyn_fail(err, n, MSYN_EIO, "%s: read failed", path);
-        return NULL;
-    }
-    fclose(fp);
-    buf[len] = '\0';
-    return buf;
 }
 
 // Line and column (1-based) of byte offset off in text.
@@ -184,7 +163,7 @@ int msyn_param_set_read(const char *path, msyn_param_set *ps, char *err, size_t 
 {
     memset(ps, 0, sizeof *ps);
     int rc = 0;
-    char *buf = slurp(path, err, n, &rc);
+    char *buf = msyn_read_text_file(path, "JSON", err, n, &rc);
     if (!buf)
         return rc;
     json_tokener *tok = json_tokener_new();
