@@ -2,6 +2,9 @@
 // (activations, excitations, or synergies W + coefficients C), no optimizer.
 #include "arm_muscles.h"
 #include "bench_arm.h"
+#include "kinematic_drive.h"
+#include "kinematics_input.h"
+#include "skeleton_table.h"
 #include "cli.h"
 #include "csv_table.h"
 #include "param_file.h"
@@ -16,13 +19,19 @@
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: msyn simulate --model arm [--params P.json]\n"
+            "usage: msyn simulate --model arm|skeleton [--params P.json]\n"
             "         (--activations A.csv | --excitations U.csv | --synergies W.csv --coeffs C.csv)\n"
-            "         [--dt S] [--duration S] [--q0 S,E,W] [--lock DOF,...] [--rate HZ] [--hold]\n"
+            "         [--kinematics K.csv | --bvh F.bvh] [--dt S] [--duration S] [--q0 S,E,W]\n"
+            "         [--lock DOF,...] [--rate HZ] [--hold]\n"
             "         --out traj.csv\n\n"
             "Forward simulation of the muscle layer from given inputs, no optimizer.\n"
             "  --model arm          the bench arm: three hinge links, shoulder fixed at 1.5 m,\n"
-            "                       hanging straight down at zero angles\n"
+            "                       hanging straight down at zero angles; skeleton: the 21-body\n"
+            "                       skeleton (1.86 m, 72 kg), right shoulder, elbow and wrist\n"
+            "                       flexion muscle-driven, every other DOF kinematic\n"
+            "  --kinematics K.csv   skeleton: the other DOF over time (<dof>_deg, root_t?_m), from\n"
+            "                       time 0 (default: held in the reference pose)\n"
+            "  --bvh F.bvh          skeleton: or follow a CMU BVH (time 0 = frame 1)\n"
             "  --params P.json      muscle parameters (default: the six default muscles)\n"
             "  --activations A.csv  time_s + one column per muscle, activations in [0, 1]\n"
             "  --excitations U.csv  time_s + one column per muscle, excitations in [0, 1],\n"
@@ -37,6 +46,31 @@ static void help(FILE *fp)
             "  --hold               hold inputs between samples (default: linear interpolation)\n"
             "  --out traj.csv       time_s, the three flexion angles (deg) and rates (deg/s), and\n"
             "                       per muscle activation, force (N), fibre length (m), torque (N m)\n");
+}
+
+// The skeleton's other DOF follow the kinematics (or rest in the reference pose).
+typedef struct skeleton_rig {
+    msyn_skeleton *sk;
+    msyn_kinematics kin;
+    double *q, *qd;
+    int cq, cqd;
+} skeleton_rig;
+
+static void skeleton_targets(skeleton_rig *r, double t)
+{
+    if (r->kin.n) {
+        msyn_signal_at(&r->kin.q, t, r->q, &r->cq);
+        msyn_signal_at(&r->kin.qd, t, r->qd, &r->cqd);
+    }
+}
+
+static int skeleton_step(void *ctx, double t, double dt)
+{
+    skeleton_rig *r = ctx;
+    skeleton_targets(r, t);
+    msyn_skeleton_set_targets(r->sk, r->q, r->qd);
+    msyn_skeleton_drive(r->sk, dt);
+    return 0;
 }
 
 typedef struct recorder {
@@ -165,8 +199,10 @@ int msyn_cmd_simulate(int argc, char **argv)
                *coeffs = NULL, *out = NULL;
     double dt = 0.001, duration = -1, rate = 100, q0deg[3] = {0, 0, 0};
     int hold = 0, locked[3] = {0, 0, 0};
+    const char *kin_csv = NULL, *bvh = NULL;
     static const struct option opts[] = {
-        {"lock", required_argument, 0, 'L'},
+        {"lock", required_argument, 0, 'L'},        {"kinematics", required_argument, 0, 'k'},
+        {"bvh", required_argument, 0, 'b'},
         {"model", required_argument, 0, 'm'},       {"params", required_argument, 0, 'p'},
         {"activations", required_argument, 0, 'a'}, {"excitations", required_argument, 0, 'e'},
         {"synergies", required_argument, 0, 'w'},   {"coeffs", required_argument, 0, 'c'},
@@ -185,6 +221,8 @@ int msyn_cmd_simulate(int argc, char **argv)
         case 'c': coeffs = optarg; break;
         case 'o': out = optarg; break;
         case 'H': hold = 1; break;
+        case 'k': kin_csv = optarg; break;
+        case 'b': bvh = optarg; break;
         case 'L':
             if (parse_lock(optarg, locked))
                 return MSYN_EXIT_BAD_INPUT;
@@ -216,8 +254,12 @@ int msyn_cmd_simulate(int argc, char **argv)
         bad = "unexpected argument";
     else if (!model_name)
         bad = "--model is required";
-    else if (strcmp(model_name, "arm") != 0)
-        bad = "--model must be 'arm'";
+    else if (strcmp(model_name, "arm") != 0 && strcmp(model_name, "skeleton") != 0)
+        bad = "--model must be 'arm' or 'skeleton'";
+    else if ((kin_csv || bvh) && strcmp(model_name, "skeleton") != 0)
+        bad = "--kinematics and --bvh drive the skeleton's other DOF: they need --model skeleton";
+    else if (kin_csv && bvh)
+        bad = "give --kinematics or --bvh, not both";
     else if (!out)
         bad = "--out is required";
     else if (!!acts + !!excs + !!(syn || coeffs) != 1)
@@ -233,14 +275,6 @@ int msyn_cmd_simulate(int argc, char **argv)
                 optind < argc ? argv[optind] : "");
         return MSYN_EXIT_BAD_INPUT;
     }
-    for (int k = 0; k < 3; k++)
-        if (q0deg[k] < msyn_bench_limit_deg[k][0] || q0deg[k] > msyn_bench_limit_deg[k][1]) {
-            fprintf(stderr, "msyn simulate: --q0: %s %g deg is outside the joint's range [%g, %g]\n",
-                    msyn_arm_dof_names[k], q0deg[k], msyn_bench_limit_deg[k][0],
-                    msyn_bench_limit_deg[k][1]);
-            return MSYN_EXIT_BAD_INPUT;
-        }
-
     char err[512];
     static msyn_param_set ps;
     if (params) {
@@ -305,17 +339,61 @@ int msyn_cmd_simulate(int argc, char **argv)
         goto done;
     }
 
-    // the rig: bench arm with the parameter set bound to its hinges
-    msyn_bench_arm arm;
-    if (msyn_bench_arm_create(&arm)) {
-        free(times);
-        status = MSYN_EXIT_INTERNAL;
-        goto done;
+    // the rig: the bench arm, or the skeleton with its other DOF kinematic
+    int skeleton = !strcmp(model_name, "skeleton");
+    double sim_duration = duration >= 0 ? duration : times[in.n_rows - 1];
+    msyn_bench_arm arm = {0};
+    static skeleton_rig sr;
+    memset(&sr, 0, sizeof sr);
+    dJointID hinge[3];
+    dWorldID world;
+    if (skeleton) {
+        sr.sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+        if (!sr.sk) {
+            fprintf(stderr, "msyn simulate: %s\n", err);
+            free(times);
+            status = MSYN_EXIT_INTERNAL;
+            goto done;
+        }
+        const char *dyn[4] = {msyn_skeleton_flexion_dofs[0], msyn_skeleton_flexion_dofs[1],
+                              msyn_skeleton_flexion_dofs[2], NULL};
+        msyn_skeleton_set_all_kinematic_except(sr.sk, dyn);
+        for (int k = 0; k < 3; k++)
+            hinge[k] = msyn_skeleton_hinge(sr.sk, msyn_skeleton_flexion_dofs[k]);
+        world = sr.sk->world;
+        sr.q = calloc((size_t)sr.sk->n_dof, sizeof(double));
+        sr.qd = calloc((size_t)sr.sk->n_dof, sizeof(double));
+        if ((kin_csv || bvh) &&
+            (status = msyn_kinematics_load("simulate", kin_csv, bvh, sr.sk, 0.0, sim_duration, dt, 0,
+                                           &sr.kin)) != 0) {
+            free(times);
+            msyn_skeleton_destroy(sr.sk);
+            free(sr.q), free(sr.qd);
+            goto done;
+        }
+        status = MSYN_EXIT_BAD_INPUT;
+    } else {
+        if (msyn_bench_arm_create(&arm)) {
+            free(times);
+            status = MSYN_EXIT_INTERNAL;
+            goto done;
+        }
+        memcpy(hinge, arm.joint, sizeof hinge);
+        world = arm.world;
     }
     msyn_model *model = NULL;
     msyn_state *st = NULL;
     recorder rec = {0};
-    if (msyn_param_set_bind(&ps, msyn_arm_dof_names, arm.joint, 3, err, sizeof err)) {
+    for (int k = 0; k < 3; k++) {
+        double lo = dJointGetHingeParam(hinge[k], dParamLoStop) * 180 / M_PI;
+        double hi = dJointGetHingeParam(hinge[k], dParamHiStop) * 180 / M_PI;
+        if (q0deg[k] < lo - 1e-9 || q0deg[k] > hi + 1e-9) {
+            fprintf(stderr, "msyn simulate: --q0: %s %g deg is outside the joint's range [%g, %g]\n",
+                    msyn_arm_dof_names[k], q0deg[k], lo, hi);
+            goto sim_done;
+        }
+    }
+    if (msyn_param_set_bind(&ps, msyn_arm_dof_names, hinge, 3, err, sizeof err)) {
         fprintf(stderr, "msyn simulate: %s: %s\n", params ? params : "defaults", err);
         goto sim_done;
     }
@@ -331,21 +409,30 @@ int msyn_cmd_simulate(int argc, char **argv)
     double q0[3];
     for (int k = 0; k < 3; k++)
         q0[k] = q0deg[k] * M_PI / 180.0;
-    msyn_bench_arm_set_pose(&arm, q0, NULL);
+    if (skeleton) {
+        skeleton_targets(&sr, 0.0);
+        for (int k = 0; k < 3; k++)
+            sr.q[msyn_skeleton_find_dof(sr.sk, msyn_skeleton_flexion_dofs[k])] = q0[k],
+            sr.qd[msyn_skeleton_find_dof(sr.sk, msyn_skeleton_flexion_dofs[k])] = 0.0;
+        msyn_skeleton_set_pose(sr.sk, sr.q, sr.qd);
+    } else {
+        msyn_bench_arm_set_pose(&arm, q0, NULL);
+    }
     for (int k = 0; k < 3; k++)
         if (locked[k]) {
-            dJointSetHingeParam(arm.joint[k], dParamLoStop, q0[k]);
-            dJointSetHingeParam(arm.joint[k], dParamHiStop, q0[k]);
+            dJointSetHingeParam(hinge[k], dParamLoStop, q0[k]);
+            dJointSetHingeParam(hinge[k], dParamHiStop, q0[k]);
         }
-    msyn_rig rig = {.world = arm.world, .n_dofs = 3};
+    msyn_rig rig = {.world = world, .n_dofs = 3, .before_step = skeleton ? skeleton_step : NULL,
+                    .ctx = &sr};
     for (int k = 0; k < 3; k++)
-        rig.dof[k] = arm.joint[k], rig.dof_name[k] = msyn_arm_dof_names[k];
+        rig.dof[k] = hinge[k], rig.dof_name[k] = msyn_arm_dof_names[k];
     msyn_signal sig = {.n_samples = in.n_rows, .n_channels = n_ch, .time = times, .value = values,
                        .hold = hold};
     msyn_sim_options o = msyn_default_sim_options();
     o.dt = dt;
     o.rate = rate;
-    o.duration = duration >= 0 ? duration : times[in.n_rows - 1];
+    o.duration = sim_duration;
     o.drive = acts ? MSYN_DRIVE_ACTIVATIONS : excs ? MSYN_DRIVE_EXCITATIONS : MSYN_DRIVE_SYNERGIES;
     rec.n_cols = 1 + 2 * rig.n_dofs + 4 * ps.n_muscles;
     int rc = msyn_simulate(model, st, &rig, &sig, &o, record, &rec, err, sizeof err);
@@ -390,7 +477,13 @@ sim_done:
     free(times);
     msyn_state_destroy(st);
     msyn_model_destroy(model);
-    msyn_bench_arm_destroy(&arm);
+    if (skeleton) {
+        msyn_skeleton_destroy(sr.sk);
+        msyn_kinematics_free(&sr.kin);
+        free(sr.q), free(sr.qd);
+    } else {
+        msyn_bench_arm_destroy(&arm);
+    }
 done:
     free(values);
     free(W);

@@ -2,10 +2,9 @@
 #include "arm_muscles.h"
 #include "atomic_write.h"
 #include "cli.h"
-#include "cmu_mapping.h"
 #include "csv_table.h"
+#include "kinematics_input.h"
 #include "plot.h"
-#include "resample.h"
 #include "skeleton_table.h"
 #include "synergy_extract.h"
 #include "synergy_set.h"
@@ -54,9 +53,7 @@ typedef struct inputs {
     double t_offset;             // target time of the first sample in the file
     msyn_skeleton *sk;
     int flex[3];
-    double *kq, *kqd, *kt;       // kinematics at the simulation rate: n_k x n_dof
-    int n_k;
-    msyn_signal kin, kin_rate;
+    msyn_kinematics kin;         // the other DOF at the simulation rate
     double *W;                   // MUSCLES x N
     double *C_init;              // n_target x N
     int N;
@@ -72,7 +69,8 @@ typedef struct inputs {
 
 static void free_inputs(inputs *in)
 {
-    free(in->t), free(in->q), free(in->kq), free(in->kqd), free(in->kt);
+    free(in->t), free(in->q);
+    msyn_kinematics_free(&in->kin);
     free(in->W), free(in->C_init), free(in->W_all), free(in->w_names);
     msyn_nmf_free(&in->nmf);
     msyn_synergy_set_free(&in->given);
@@ -147,135 +145,6 @@ static int load_target(const msyn_job *job, inputs *in)
     }
     msyn_table_free(&t);
     return 0;
-}
-
-// The right arm's DOF other than the flexions (shoulder abduction and rotation,
-// pronation, wrist deviation).
-static const char *const arm_others[4] = {"r_shoulder_abduction", "r_shoulder_internal_rotation",
-                                          "r_elbow_pronation", "r_wrist_radial_deviation"};
-
-// Kinematics at the simulation rate from samples (n x n_dof at times ts, which
-// must cover the target window), by a cubic spline with exact rates.
-static int spline_kinematics(inputs *in, const double *ts, double *vals, int n, int hold_arm)
-{
-    for (int h = 0; hold_arm && h < 4; h++) { // held at their value at the window's start
-        int d = msyn_skeleton_find_dof(in->sk, arm_others[h]), i0 = 0;
-        while (i0 + 1 < n && ts[i0 + 1] <= 0.0)
-            i0++;
-        for (int i = 0; i < n; i++)
-            vals[(size_t)i * (size_t)in->sk->n_dof + (size_t)d] =
-                vals[(size_t)i0 * (size_t)in->sk->n_dof + (size_t)d];
-    }
-    int nd = in->sk->n_dof;
-    double span = in->t[in->n_target - 1];
-    in->n_k = (int)lround(span / sim_dt) + 1;
-    in->kt = malloc(sizeof(double) * (size_t)in->n_k);
-    in->kq = malloc(sizeof(double) * (size_t)in->n_k * (size_t)nd);
-    in->kqd = malloc(sizeof(double) * (size_t)in->n_k * (size_t)nd);
-    double *col = malloc(sizeof(double) * (size_t)n), *y = malloc(sizeof(double) * (size_t)in->n_k);
-    double *dy = malloc(sizeof(double) * (size_t)in->n_k);
-    int rc = !in->kt || !in->kq || !in->kqd || !col || !y || !dy ? MSYN_ENOMEM : 0;
-    for (int s = 0; !rc && s < in->n_k; s++)
-        in->kt[s] = s * sim_dt;
-    for (int d = 0; !rc && d < nd; d++) {
-        for (int i = 0; i < n; i++)
-            col[i] = vals[(size_t)i * (size_t)nd + (size_t)d];
-        rc = msyn_resample_cubic(ts, col, n, in->kt, in->n_k, y, dy);
-        for (int s = 0; s < in->n_k; s++) {
-            in->kq[(size_t)s * (size_t)nd + (size_t)d] = y[s];
-            in->kqd[(size_t)s * (size_t)nd + (size_t)d] = dy[s];
-        }
-    }
-    free(col), free(y), free(dy);
-    in->kin = (msyn_signal){.n_samples = in->n_k, .n_channels = nd, .time = in->kt, .value = in->kq};
-    in->kin_rate = (msyn_signal){.n_samples = in->n_k, .n_channels = nd, .time = in->kt, .value = in->kqd};
-    return rc;
-}
-
-// Kinematics CSV: time_s and columns named <dof>_deg (or _m for root translations).
-static int load_kinematics_csv(const msyn_job *job, inputs *in)
-{
-    char err[512];
-    msyn_table t;
-    if (msyn_table_read(job->kinematics, 0, &t, err, sizeof err) ||
-        msyn_table_check_time(&t, job->kinematics, 2, err, sizeof err)) {
-        msyn_table_free(&t);
-        return bad(job, err);
-    }
-    int nd = in->sk->n_dof, *dof = malloc(sizeof(int) * (size_t)t.n_cols);
-    double *scale = malloc(sizeof(double) * (size_t)t.n_cols);
-    for (int c = 1; c < t.n_cols; c++) {
-        char name[96];
-        snprintf(name, sizeof name, "%s", t.names[c]);
-        char *u = strrchr(name, '_');
-        int is_m = u && !strcmp(u, "_m"), is_deg = u && !strcmp(u, "_deg");
-        if (u && (is_m || is_deg))
-            *u = '\0';
-        dof[c] = is_m || is_deg ? msyn_skeleton_find_dof(in->sk, name) : -1;
-        if (dof[c] < 0 || (is_m && dof[c] >= 3) || (is_deg && dof[c] < 3)) {
-            snprintf(err, sizeof err,
-                     "%s:1:%d: column '%s' names no DOF of the skeleton (<dof>_deg, root_t?_m)",
-                     job->kinematics, c + 1, t.names[c]);
-            free(dof), free(scale), msyn_table_free(&t);
-            return bad(job, err);
-        }
-        scale[c] = is_m ? 1.0 : M_PI / 180.0;
-    }
-    double t0 = in->t_offset, t1 = in->t_offset + in->t[in->n_target - 1];
-    if (t.data[0] > t0 + 1e-9 || t.data[(size_t)(t.n_rows - 1) * (size_t)t.n_cols] < t1 - 1e-9) {
-        snprintf(err, sizeof err, "%s: its times %g..%g s do not cover the target's %g..%g s",
-                 job->kinematics, t.data[0], t.data[(size_t)(t.n_rows - 1) * (size_t)t.n_cols], t0, t1);
-        free(dof), free(scale), msyn_table_free(&t);
-        return bad(job, err);
-    }
-    double *ts = malloc(sizeof(double) * (size_t)t.n_rows);
-    double *vals = calloc((size_t)t.n_rows * (size_t)nd, sizeof(double));
-    for (int r = 0; r < t.n_rows; r++) {
-        ts[r] = t.data[(size_t)r * (size_t)t.n_cols] - t0;
-        for (int c = 1; c < t.n_cols; c++)
-            vals[(size_t)r * (size_t)nd + (size_t)dof[c]] =
-                t.data[(size_t)r * (size_t)t.n_cols + (size_t)c] * scale[c];
-    }
-    int rc = spline_kinematics(in, ts, vals, t.n_rows, job->hold_arm);
-    free(ts), free(vals), free(dof), free(scale), msyn_table_free(&t);
-    return rc ? MSYN_EXIT_INTERNAL : 0;
-}
-
-// BVH: every DOF by the CMU mapping, frames covering the target window.
-static int load_kinematics_bvh(const msyn_job *job, inputs *in)
-{
-    char err[512];
-    msyn_bvh bvh;
-    if (msyn_bvh_read(job->bvh, &bvh, err, sizeof err))
-        return bad(job, err);
-    msyn_mocap mc;
-    if (msyn_mocap_init(&mc, &bvh, &msyn_cmu_map, err, sizeof err)) {
-        msyn_bvh_free(&bvh);
-        return bad(job, err);
-    }
-    // target time 0 is BVH frame 1 (frame 0 is CMU's T-pose), as `msyn bvh` writes it
-    double t0 = in->t_offset, t1 = t0 + in->t[in->n_target - 1], ft = bvh.frame_time;
-    int f0 = 1 + (int)floor(t0 / ft) - 2, f1 = 1 + (int)ceil(t1 / ft) + 3;
-    if (f0 < 1)
-        f0 = 1;
-    if (f1 > bvh.n_frames)
-        f1 = bvh.n_frames;
-    if ((f0 - 1) * ft > t0 + 1e-9 || (f1 - 2) * ft < t1 - 1e-9) {
-        snprintf(err, sizeof err, "%s: %d frames (%g s) do not cover the target's %g..%g s", job->bvh,
-                 bvh.n_frames, (bvh.n_frames - 1) * ft, t0, t1);
-        msyn_bvh_free(&bvh);
-        return bad(job, err);
-    }
-    int nf = f1 - f0;
-    double *q = malloc(sizeof(double) * (size_t)nf * MSYN_SKEL_DOF);
-    double *ts = malloc(sizeof(double) * (size_t)nf);
-    msyn_mocap_dofs(&mc, f0, f1, q);
-    for (int f = 0; f < nf; f++)
-        ts[f] = (f0 + f - 1) * ft - t0;
-    int rc = spline_kinematics(in, ts, q, nf, job->hold_arm);
-    free(q), free(ts);
-    msyn_bvh_free(&bvh);
-    return rc ? MSYN_EXIT_INTERNAL : 0;
 }
 
 static const char *const model_names[MUSCLES] = {"m1", "m2", "m3", "m4", "m5", "m6"};
@@ -766,10 +635,9 @@ int msyn_job_run(const msyn_job *job)
         for (int j = 0; !status && j < 3; j++)
             in.flex[j] = msyn_skeleton_find_dof(in.sk, msyn_skeleton_flexion_dofs[j]);
     }
-    if (!status && job->kinematics)
-        status = load_kinematics_csv(job, &in);
-    else if (!status && job->bvh)
-        status = load_kinematics_bvh(job, &in);
+    if (!status && (job->kinematics || job->bvh))
+        status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in.sk, in.t_offset,
+                                      in.t[in.n_target - 1], sim_dt, job->hold_arm, &in.kin);
     if (!status)
         status = job->emg ? load_emg(job, &in) : load_synergies(job, &in);
     if (!status && msyn_cli_mkdir(job->cmd, job->out))
@@ -779,8 +647,8 @@ int msyn_job_run(const msyn_job *job)
         return status;
     }
     msyn_pipeline_input pin = {.skeleton = in.sk, .dof_names = msyn_arm_dof_names,
-                               .kinematics = in.kq ? &in.kin : NULL,
-                               .kinematics_rate = in.kq ? &in.kin_rate : NULL, .target_time = in.t,
+                               .kinematics = in.kin.n ? &in.kin.q : NULL,
+                               .kinematics_rate = in.kin.n ? &in.kin.qd : NULL, .target_time = in.t,
                                .target = in.q, .n_target = in.n_target, .params = &in.params,
                                .W = in.W, .n_synergies = in.N, .C_init = in.C_init, .dt = sim_dt};
     memcpy(pin.flexion_dof, in.flex, sizeof in.flex);

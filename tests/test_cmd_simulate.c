@@ -141,6 +141,34 @@ static void synergies_and_params(void **s)
     msyn_table_free(&t);
 }
 
+static void skeleton_model(void **s)
+{
+    (void)s;
+    // every other DOF follows the twin's recorded throw; the held elbow stays put,
+    // the free shoulder and wrist move under gravity, tonic activity and the trunk
+    put("a.csv", "time_s,m1,m2,m3,m4,m5,m6\n0,0.1,0.05,0.2,0.05,0.05,0.05\n");
+    assert_int_equal(run("simulate --model skeleton --activations $D/a.csv --kinematics "
+                         "models/data/twin/kinematics.csv --q0 0,40,0 --lock elbow --duration 1.5 "
+                         "--out $D/sk.csv"),
+                     0);
+    msyn_table t;
+    char err[256];
+    assert_int_equal(msyn_table_read(path("sk.csv"), 0, &t, err, sizeof err), 0);
+    assert_int_equal(t.n_rows, 151);
+    int e = msyn_table_column(&t, "elbow_flexion_deg"), sh = msyn_table_column(&t, "shoulder_flexion_deg");
+    double moved = 0;
+    for (int r = 0; r < t.n_rows; r++) {
+        assert_true(fabs(t.data[(size_t)r * (size_t)t.n_cols + (size_t)e] - 40.0) < 0.5);
+        moved = fmax(moved, fabs(t.data[(size_t)r * (size_t)t.n_cols + (size_t)sh]));
+    }
+    assert_true(moved > 1.0);
+    msyn_table_free(&t);
+    assert_int_equal(run("simulate --model skeleton --activations $D/a.csv --kinematics "
+                         "models/data/twin/kinematics.csv --duration 9 --out $D/sk2.csv"),
+                     2);
+    assert_true(err_has("kinematics.csv: its times 0..1.5 s do not cover 0..9 s"));
+}
+
 static void bad_input(void **s)
 {
     (void)s;
@@ -161,6 +189,7 @@ static void bad_input(void **s)
         {"--activations $D/good.csv --dt abc", "--dt: 'abc' is not a finite number"},
         {"--activations $D/good.csv --q0 0,200,0", "elbow_flexion 200 deg is outside"},
         {"--activations $D/good.csv --lock knee", "--lock: 'knee' is not shoulder"},
+        {"--activations $D/good.csv --kinematics $D/good.csv", "they need --model skeleton"},
         {"--activations $D/good.csv --params $D/p.json", "p.json: missing \"muscles\""},
         {"--activations $D/missing.csv", "missing.csv: cannot open"},
         {"--excitations $D/good.csv --activations $D/good.csv", "give exactly one of"},
@@ -203,6 +232,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(constant_flexor_settles),
                                        cmocka_unit_test(synergies_and_params),
+                                       cmocka_unit_test(skeleton_model),
                                        cmocka_unit_test(bad_input)};
     return cmocka_run_group_tests(tests, setup, teardown);
 }
