@@ -61,8 +61,9 @@ ifeq ($(filter clean,$(MAKECMDGOALS)),)
 -include $(BUILD)/flags.mk
 endif
 
-$(BUILD)/flags.mk: Makefile
-	@missing=""; for p in $(PKGS); do \
+# Debian packages present, else installed (as root) or the apt-get line printed.
+# $(call need_pkgs,PKG ...)
+need_pkgs = missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -75,6 +76,10 @@ $(BUILD)/flags.mk: Makefile
 	    echo "  sudo apt-get install -y$$missing"; exit 1; \
 	  fi; \
 	fi
+
+
+$(BUILD)/flags.mk: Makefile
+	@$(call need_pkgs,$(PKGS))
 	@mkdir -p $(BUILD)
 	@echo "PKG_CFLAGS := $$(pkg-config --cflags $(PC_LIBS))" > $@.tmp
 	@echo "PKG_LIBS := $$(pkg-config --libs $(PC_LIBS)) -lm" >> $@.tmp
@@ -135,20 +140,6 @@ bench: $(BENCH)
 # --- fuzzing and valgrind -------------------------------------------------
 # Tools only these targets need are checked (and installed as root) here, the
 # same way as the build's packages, so the default build does not need them.
-# $(call need_pkgs,PKG ...)
-need_pkgs = missing=""; for p in $(1); do \
-	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    echo "msyn: installing Debian packages:$$missing"; \
-	    DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
-	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
-	  else \
-	    echo "msyn: missing Debian packages. Run:"; \
-	    echo "  sudo apt-get install -y$$missing"; exit 1; \
-	  fi; \
-	fi
 
 FUZZ_SECONDS ?= 30
 FUZZ_NAMES   := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))

@@ -2,6 +2,7 @@
 // and the paper's figures 7 (bars of each w_i) and 8 (c_i(t)).
 #include "atomic_write.h"
 #include "cli.h"
+#include "json_file.h"
 #include "csv_table.h"
 #include "emg.h"
 #include "errors.h"
@@ -103,14 +104,7 @@ static json_object *double_array(const double *v, int n, int stride)
 static int write_json(const char *path, json_object *o)
 {
     char err[512];
-    msyn_atomic_file f;
-    if (msyn_atomic_open(&f, path, err, sizeof err)) {
-        fprintf(stderr, "msyn extract: %s\n", err);
-        return -1;
-    }
-    fputs(json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE), f.fp);
-    fputc('\n', f.fp);
-    if (msyn_atomic_commit(&f, err, sizeof err)) {
+    if (msyn_json_write_file(path, o, err, sizeof err)) {
         fprintf(stderr, "msyn extract: %s\n", err);
         return -1;
     }

@@ -3,6 +3,7 @@
 #include "atomic_write.h"
 #include "cli.h"
 #include "csv_table.h"
+#include "json_file.h"
 #include "kinematics_input.h"
 #include "plot.h"
 #include "skeleton_table.h"
@@ -338,17 +339,6 @@ static json_object *dof_object(const double *v)
     return o;
 }
 
-static int write_json_file(const char *path, json_object *o, char *err, size_t n)
-{
-    msyn_atomic_file f;
-    int rc = msyn_atomic_open(&f, path, err, n);
-    if (!rc) {
-        fprintf(f.fp, "%s\n", json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY |
-                                                                  JSON_C_TO_STRING_SPACED));
-        rc = msyn_atomic_commit(&f, err, n);
-    }
-    return rc;
-}
 
 // The twin's truth beside the calibrated parameters (only tests and this section read it).
 static json_object *truth_section(const char *path, const msyn_param_set *cal)
@@ -580,7 +570,7 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
         json_object_object_add(r, "truth", truth_section(job->truth, &res->calibrated));
     char path[4200], err[512];
     const char *p = job->report ? job->report : msyn_cli_path(path, sizeof path, job->out, "report.json");
-    int rc = write_json_file(p, r, err, sizeof err);
+    int rc = msyn_json_write_file(p, r, err, sizeof err);
     json_object_put(r);
     if (rc)
         fprintf(stderr, "msyn %s: %s\n", job->cmd, err);

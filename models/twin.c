@@ -4,6 +4,7 @@
 #include "cmu_mapping.h"
 #include "csv_table.h"
 #include "emg.h"
+#include "json_file.h"
 #include "kinematic_drive.h"
 #include "resample.h"
 #include "simulation.h"
@@ -453,13 +454,7 @@ static int write_truth(const msyn_twin *tw, const char *path, char *err, size_t 
     json_object_object_add(root, "throws", th);
     json_object_object_add(root, "model_channels", json_object_new_string(
                                                        "m1=DeltA,m2=DeltP,m3=Bic,m4=TrpLg,m5=WrstF,m6=WrstE"));
-    msyn_atomic_file f;
-    int rc = msyn_atomic_open(&f, path, err, n);
-    if (!rc) {
-        fprintf(f.fp, "%s\n", json_object_to_json_string_ext(root, JSON_C_TO_STRING_PRETTY |
-                                                                     JSON_C_TO_STRING_SPACED));
-        rc = msyn_atomic_commit(&f, err, n);
-    }
+    int rc = msyn_json_write_file(path, root, err, n);
     json_object_put(root);
     return rc;
 }
