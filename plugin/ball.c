@@ -1,0 +1,248 @@
+#include "ball.h"
+#include "atomic_write.h"
+
+#include <json.h>
+#include <math.h>
+#include <string.h>
+
+enum { CAT_BALL = 1u << 0, CAT_ENV = 1u << 1 };
+
+msyn_ball_def msyn_default_ball_def(void)
+{
+    msyn_ball_def d = {.mass = 0.43, .radius = 0.11, .restitution = 0.5, .friction = 0.6,
+                       .grip_offset = {0, 0, -0.12}, .origin = {0, 0}, .direction = {1, 0},
+                       .target_distance = 0, .target_radius = 0.5, .target_height = 0.02,
+                       .release_time = -1, .min_release_speed = 1.0};
+    return d;
+}
+
+// Every contact of the ball with ground or target marks a touch.
+static void on_contact(void *ctx, dGeomID a, dGeomID b, const dContactGeom *c)
+{
+    (void)c;
+    msyn_ball *ball = ctx;
+    if (a != ball->geom && b != ball->geom)
+        return;
+    dGeomID other = a == ball->geom ? b : a;
+    if (other == ball->ground || other == ball->target) {
+        ball->touched |= other == ball->target ? 2 : 1;
+        ball->report.ground_contacts++;
+    }
+}
+
+int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_ball_def *def,
+                     char *err, size_t n)
+{
+    memset(ball, 0, sizeof *ball);
+    if (!world || !hand)
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: a world and a hand body are needed");
+    if (!(def->mass > 0.0) || !isfinite(def->mass) || !(def->radius > 0.0) || !isfinite(def->radius))
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: mass %g kg and radius %g m must be > 0",
+                         def->mass, def->radius);
+    double dl = hypot(def->direction[0], def->direction[1]);
+    if (!(dl > 0.0) || !isfinite(dl))
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: the throw direction must be non-zero");
+    if (!(def->target_distance >= 0.0) || !isfinite(def->target_distance))
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: target distance %g m must be >= 0",
+                         def->target_distance);
+    if (def->target_distance > 0 && (!(def->target_radius > 0) || !(def->target_height > 0)))
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: target radius %g m and height %g m must be > 0",
+                         def->target_radius, def->target_height);
+    if (!isfinite(def->release_time) || !(def->min_release_speed >= 0.0))
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: bad release time %g s / minimum speed %g m/s",
+                         def->release_time, def->min_release_speed);
+    msyn_contact_def cd = msyn_default_contact_def();
+    cd.friction = def->friction;
+    cd.restitution = def->restitution;
+    cd.soft_erp = 0.8; // stiff ground: a ball sinks less than a millimetre
+    cd.max_contacts = 4;
+    ball->def = *def;
+    ball->def.direction[0] /= dl;
+    ball->def.direction[1] /= dl;
+    ball->world = world;
+    ball->hand = hand;
+    ball->space = dSimpleSpaceCreate(0);
+    if (!ball->space)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    int rc = msyn_contacts_init(&ball->contacts, world, ball->space, &cd, err, n);
+    if (rc) {
+        msyn_ball_destroy(ball);
+        return rc;
+    }
+    ball->contacts.on_contact = on_contact;
+    ball->contacts.ctx = ball;
+
+    ball->body = dBodyCreate(world);
+    dMass m;
+    dMassSetSphereTotal(&m, def->mass, def->radius);
+    dBodySetMass(ball->body, &m);
+    dVector3 p, v;
+    dBodyGetRelPointPos(hand, def->grip_offset[0], def->grip_offset[1], def->grip_offset[2], p);
+    dBodyGetRelPointVel(hand, def->grip_offset[0], def->grip_offset[1], def->grip_offset[2], v);
+    dBodySetPosition(ball->body, p[0], p[1], p[2]);
+    dBodySetLinearVel(ball->body, v[0], v[1], v[2]);
+    const dReal *w = dBodyGetAngularVel(hand);
+    dBodySetAngularVel(ball->body, w[0], w[1], w[2]);
+    ball->geom = dCreateSphere(ball->space, def->radius);
+    dGeomSetBody(ball->geom, ball->body);
+    dGeomSetCategoryBits(ball->geom, CAT_BALL);
+    dGeomSetCollideBits(ball->geom, CAT_ENV);
+    ball->ground = dCreatePlane(ball->space, 0, 0, 1, 0);
+    dGeomSetCategoryBits(ball->ground, CAT_ENV);
+    dGeomSetCollideBits(ball->ground, CAT_BALL);
+    if (def->target_distance > 0) {
+        // a flat cylinder (axis z, the default), collided with the sphere through libccd
+        ball->target = dCreateCylinder(ball->space, def->target_radius, def->target_height);
+        dGeomSetPosition(ball->target, def->origin[0] + def->target_distance * ball->def.direction[0],
+                         def->origin[1] + def->target_distance * ball->def.direction[1],
+                         0.5 * def->target_height);
+        dGeomSetCategoryBits(ball->target, CAT_ENV);
+        dGeomSetCollideBits(ball->target, CAT_BALL);
+    }
+    ball->grip = dJointCreateFixed(world, 0);
+    dJointAttach(ball->grip, ball->body, hand);
+    dJointSetFixed(ball->grip);
+    ball->report.landing_error_m = NAN;
+    ball->report.min_clearance_m = p[2] - def->radius;
+    ball->prev_along = -INFINITY;
+    return 0;
+}
+
+void msyn_ball_destroy(msyn_ball *ball)
+{
+    msyn_contacts_free(&ball->contacts);
+    if (ball->grip)
+        dJointDestroy(ball->grip);
+    if (ball->space)
+        dSpaceDestroy(ball->space); // destroys the geoms (cleanup mode on)
+    if (ball->body)
+        dBodyDestroy(ball->body);
+    memset(ball, 0, sizeof *ball);
+}
+
+int msyn_ball_release(msyn_ball *ball, double t)
+{
+    if (!ball->grip || ball->report.release_count)
+        return MSYN_EINVAL;
+    dJointDestroy(ball->grip);
+    ball->grip = 0;
+    msyn_ball_report *r = &ball->report;
+    r->release_count = 1;
+    r->release_time_s = t;
+    const dReal *p = dBodyGetPosition(ball->body), *v = dBodyGetLinearVel(ball->body);
+    for (int i = 0; i < 3; i++) {
+        r->release_pos[i] = p[i];
+        r->release_vel[i] = v[i];
+    }
+    r->release_speed_mps = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    r->release_angle_deg = atan2(v[2], hypot(v[0], v[1])) * 180.0 / M_PI;
+    return 0;
+}
+
+void msyn_ball_before_step(msyn_ball *ball, double t)
+{
+    const msyn_ball_def *d = &ball->def;
+    ball->time = t;
+    if (ball->grip) {
+        if (d->release_time >= 0.0) {
+            if (t >= d->release_time - 1e-12)
+                msyn_ball_release(ball, t);
+        } else {
+            // peak of the ball's (the hand point's) speed along the throw direction:
+            // the first step at which it falls, above the minimum speed
+            const dReal *v = dBodyGetLinearVel(ball->body);
+            double along = v[0] * d->direction[0] + v[1] * d->direction[1];
+            if (along < ball->prev_along && ball->prev_along >= d->min_release_speed)
+                msyn_ball_release(ball, t);
+            ball->prev_along = along;
+        }
+    }
+    ball->touched = 0;
+    msyn_contacts_collide(&ball->contacts);
+    msyn_ball_report *r = &ball->report;
+    if (ball->touched && r->release_count && !r->landed) {
+        // first touch: where the free-flight parabola from the last step's state
+        // crosses the surface
+        const double *p = ball->prev_pos, *v = ball->prev_vel;
+        double zs = (ball->touched & 2 ? d->target_height : 0.0) + d->radius;
+        dVector3 gv;
+        dWorldGetGravity(ball->world, gv);
+        double g = -gv[2], z0 = p[2] - zs, vz = v[2], tau = 0.0;
+        if (z0 > 0.0 && g > 0.0)
+            tau = (vz + sqrt(vz * vz + 2.0 * g * z0)) / g;
+        r->landed = 1;
+        r->landed_on_target = (ball->touched & 2) != 0;
+        r->landing_time_s = ball->prev_time + tau;
+        r->landing_point[0] = p[0] + v[0] * tau;
+        r->landing_point[1] = p[1] + v[1] * tau;
+        r->landing_point[2] = zs - d->radius;
+        double dx = r->landing_point[0] - d->origin[0], dy = r->landing_point[1] - d->origin[1];
+        r->landing_distance_m = dx * d->direction[0] + dy * d->direction[1];
+        if (ball->target) {
+            const dReal *c = dGeomGetPosition(ball->target);
+            r->landing_error_m = hypot(r->landing_point[0] - c[0], r->landing_point[1] - c[1]);
+        }
+        r->flight_time_s = r->landing_time_s - r->release_time_s;
+    }
+    const dReal *p = dBodyGetPosition(ball->body), *v = dBodyGetLinearVel(ball->body);
+    for (int i = 0; i < 3; i++) {
+        ball->prev_pos[i] = p[i];
+        ball->prev_vel[i] = v[i];
+    }
+    ball->prev_time = t;
+}
+
+void msyn_ball_after_step(msyn_ball *ball)
+{
+    msyn_contacts_clear(&ball->contacts);
+    const dReal *p = dBodyGetPosition(ball->body);
+    double clear = p[2] - ball->def.radius;
+    if (clear < ball->report.min_clearance_m)
+        ball->report.min_clearance_m = clear;
+}
+
+void msyn_ball_step(msyn_ball *ball, double t, double dt)
+{
+    msyn_ball_before_step(ball, t);
+    dWorldStep(ball->world, dt);
+    msyn_ball_after_step(ball);
+}
+
+static void put(json_object *o, const char *key, double v)
+{
+    json_object_object_add(o, key, isfinite(v) ? json_object_new_double(v) : NULL);
+}
+
+int msyn_ball_write_report(const char *path, const msyn_ball_report *r, char *err, size_t n)
+{
+    json_object *o = json_object_new_object();
+    json_object_object_add(o, "released", json_object_new_int(r->release_count));
+    put(o, "release_time_s", r->release_time_s);
+    put(o, "release_speed_mps", r->release_speed_mps);
+    put(o, "release_angle_deg", r->release_angle_deg);
+    json_object *rp = json_object_new_array(), *rv = json_object_new_array(),
+                *lp = json_object_new_array();
+    for (int i = 0; i < 3; i++) {
+        json_object_array_add(rp, json_object_new_double(r->release_pos[i]));
+        json_object_array_add(rv, json_object_new_double(r->release_vel[i]));
+        json_object_array_add(lp, json_object_new_double(r->landing_point[i]));
+    }
+    json_object_object_add(o, "release_position_m", rp);
+    json_object_object_add(o, "release_velocity_mps", rv);
+    json_object_object_add(o, "landed", json_object_new_boolean(r->landed));
+    json_object_object_add(o, "landed_on_target", json_object_new_boolean(r->landed_on_target));
+    json_object_object_add(o, "landing_point_m", lp);
+    put(o, "landing_distance_m", r->landed ? r->landing_distance_m : NAN);
+    put(o, "landing_error_m", r->landed ? r->landing_error_m : NAN);
+    put(o, "flight_time_s", r->landed ? r->flight_time_s : NAN);
+    put(o, "min_clearance_m", r->min_clearance_m);
+    msyn_atomic_file f;
+    int rc = msyn_atomic_open(&f, path, err, n);
+    if (!rc) {
+        fputs(json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY), f.fp);
+        fputc('\n', f.fp);
+        rc = msyn_atomic_commit(&f, err, n);
+    }
+    json_object_put(o);
+    return rc;
+}
