@@ -1,5 +1,5 @@
 #include "ball.h"
-#include "atomic_write.h"
+#include "json_file.h"
 
 #include <json.h>
 #include <math.h>
@@ -236,13 +236,7 @@ int msyn_ball_write_report(const char *path, const msyn_ball_report *r, char *er
     put(o, "landing_error_m", r->landed ? r->landing_error_m : NAN);
     put(o, "flight_time_s", r->landed ? r->flight_time_s : NAN);
     put(o, "min_clearance_m", r->min_clearance_m);
-    msyn_atomic_file f;
-    int rc = msyn_atomic_open(&f, path, err, n);
-    if (!rc) {
-        fputs(json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY), f.fp);
-        fputc('\n', f.fp);
-        rc = msyn_atomic_commit(&f, err, n);
-    }
+    int rc = msyn_json_write_file(path, o, err, n);
     json_object_put(o);
     return rc;
 }
