@@ -15,6 +15,7 @@ static const struct {
     {"extract", msyn_cmd_extract, "EMG chain + NMF -> W, C, VAF, figures"},
     {"simulate", msyn_cmd_simulate, "forward simulation from activations, excitations or synergies"},
     {"pipeline", msyn_cmd_pipeline, "extract -> replay -> calibrate -> adapt on your target and EMG/synergies"},
+    {"scene", msyn_cmd_scene, "muscle-driven arm striking a box stack and a pendulum, stability log"},
     {"twin", msyn_cmd_twin, "generate a recorded-twin data set with known truth"},
 };
 
