@@ -128,7 +128,11 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
         msyn_skeleton_drive(d->skeleton, d->dt);
         if (msyn_apply(model, state, d->dt))
             return MSYN_EDIVERGED;
+        if (sim->before_step)
+            sim->before_step(sim->step_ctx, d->target_time[k] + s * d->dt);
         dWorldStep(d->skeleton->world, d->dt);
+        if (sim->after_step)
+            sim->after_step(sim->step_ctx);
     }
     sim->sample = k + 1;
     for (int j = 0; j < 3; j++) {

@@ -37,6 +37,11 @@ typedef struct msyn_throw_sim {
     int muscle_driven[3];      ///< per flexion DOF: 1 muscle-driven, 0 follows q_d
     int sample;                ///< index of the target sample the world is at
     int saved_sample;          ///< sample of the scratch snapshot
+    /// Optional hooks around every dWorldStep (e.g. a ball's collisions), set
+    /// after init; before_step gets the step's start time. NULL for none.
+    void (*before_step)(void *ctx, double t);
+    void (*after_step)(void *ctx);
+    void *step_ctx;
 } msyn_throw_sim;
 
 /// Prepare (the skeleton is posed at the first sample and snapshotted). 0 or

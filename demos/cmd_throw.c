@@ -1,0 +1,283 @@
+// msyn throw: the recorded twin's throw with a ball in the right hand, and
+// throws to new targets by adapting the synergy coefficients C(t) (W fixed)
+// and the release time (demos/skel_throw.h).
+#include "cli.h"
+#include "csv_table.h"
+#include "json_file.h"
+#include "plot.h"
+#include "skel_throw.h"
+
+#include <getopt.h>
+#include <json.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { MAX_TARGETS = 4 };
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: msyn throw [--from-twin] [--target-distance D[,D...]] [--release-time S]\n"
+            "                  [--restitution E] [--friction MU] [--report FILE.json] --out DIR\n\n"
+            "The recorded twin's throw on the skeleton (hidden parameters P*, synergies W*,\n"
+            "coefficients C*(t), the other DOF following the recorded motion) with a size-5\n"
+            "football (0.43 kg, r 0.11 m) in the right hand, released at peak hand speed along\n"
+            "the throw direction; free flight, ground and target contacts through ODE.\n"
+            "  --target-distance D  adapt C(t) (one gain per synergy, W fixed) and the release\n"
+            "                       time so the ball lands on a target D m ahead (up to 4 targets,\n"
+            "                       comma separated); cost = landing error + change from C*(t)\n"
+            "                       + effort. Reports whether each lands within 10 cm.\n"
+            "  --release-time S     without a target: release at S s instead of at peak speed\n"
+            "  --restitution E      ball bounce, [0, 1] (default 0.5)\n"
+            "  --friction MU        ball friction, >= 0 (default 0.6)\n"
+            "  --report FILE.json   the ball report (default DIR/report.json)\n"
+            "Writes DIR/report.json, DIR/C_recorded.csv, and per target DIR/C_adapted_<D>m.csv,\n"
+            "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
+}
+
+static json_object *ball_json(const msyn_ball_report *b, double D, const double *gain, int n)
+{
+    json_object *o = json_object_new_object();
+#define NUM(k, v) json_object_object_add(o, k, isfinite(v) ? json_object_new_double(v) : NULL)
+    NUM("target_distance_m", D);
+    json_object_object_add(o, "released", json_object_new_int(b->release_count));
+    NUM("release_time_s", b->release_time_s);
+    NUM("release_speed_mps", b->release_speed_mps);
+    NUM("release_angle_deg", b->release_angle_deg);
+    NUM("release_height_m", b->release_pos[2]);
+    json_object_object_add(o, "landed", json_object_new_boolean(b->landed));
+    json_object_object_add(o, "landed_on_target", json_object_new_boolean(b->landed_on_target));
+    NUM("landing_distance_m", b->landed ? b->landing_distance_m : NAN);
+    NUM("landing_error_m", b->landed && D > 0 ? b->landing_error_m : NAN);
+    NUM("flight_time_s", b->landed ? b->flight_time_s : NAN);
+    if (D > 0)
+        json_object_object_add(o, "hit", json_object_new_boolean(b->landed && b->landing_error_m < 0.1));
+    json_object *g = json_object_new_array();
+    for (int j = 0; j < n; j++)
+        json_object_array_add(g, json_object_new_double(gain[j]));
+    json_object_object_add(o, "synergy_gains", g);
+#undef NUM
+    return o;
+}
+
+static int write_C(const char *path, const msyn_skel_throw *s, const double *gain, char *err,
+                   size_t n)
+{
+    const char *names[1 + MSYN_ST_N] = {"time_s", "c1", "c2", "c3", "c4", "c5"};
+    msyn_table t;
+    int rc = msyn_table_init(&t, s->n_target, 1 + MSYN_ST_N, names, NULL, NULL);
+    if (rc)
+        return msyn_fail(err, n, rc, "out of memory");
+    for (int k = 0; k < s->n_target; k++) {
+        t.data[k * (1 + MSYN_ST_N)] = s->target_time[k];
+        for (int j = 0; j < MSYN_ST_N; j++)
+            t.data[k * (1 + MSYN_ST_N) + 1 + j] = fmax(0.0, gain[j] * s->C0[k * MSYN_ST_N + j]);
+    }
+    rc = msyn_table_write(path, &t, 9, err, n);
+    msyn_table_free(&t);
+    return rc;
+}
+
+static int write_path(const char *path, const msyn_skel_throw_result *r, char *err, size_t n)
+{
+    const char *names[4] = {"time_s", "x_m", "y_m", "z_m"};
+    msyn_table t;
+    int rc = msyn_table_init(&t, r->n_path, 4, names, NULL, NULL);
+    if (rc)
+        return msyn_fail(err, n, rc, "out of memory");
+    memcpy(t.data, r->path, sizeof(double) * 4 * (size_t)r->n_path);
+    rc = msyn_table_write(path, &t, 9, err, n);
+    msyn_table_free(&t);
+    return rc;
+}
+
+// Ball paths (distance ahead vs height), then one panel of c_j(t) per throw:
+// recorded dashed, adapted solid.
+static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_throw_result *r,
+                const double *D, int nt, char *err, size_t n)
+{
+    static double px[MAX_TARGETS][400], pz[MAX_TARGETS][400];
+    static double ct[MAX_TARGETS + 1][MSYN_ST_N][400], tt[400];
+    static char lab[MAX_TARGETS][32], title[MAX_TARGETS][64];
+    static const char *const cname[MSYN_ST_N] = {"c1", "c2", "c3", "c4", "c5"};
+    msyn_series ps[MAX_TARGETS], cs[MAX_TARGETS][2 * MSYN_ST_N];
+    msyn_panel p[1 + MAX_TARGETS];
+    int m = s->n_target < 400 ? s->n_target : 400;
+    const msyn_ball_def *bd = &s->ball_def;
+    for (int k = 0; k < m; k++)
+        tt[k] = s->target_time[k];
+    for (int j = 0; j < MSYN_ST_N; j++)
+        for (int k = 0; k < m; k++)
+            ct[MAX_TARGETS][j][k] = s->C0[k * MSYN_ST_N + j];
+    for (int i = 0; i < nt; i++) {
+        for (int k = 0; k < r[i].n_path; k++) {
+            const double *q = r[i].path + 4 * k;
+            px[i][k] = (q[1] - bd->origin[0]) * bd->direction[0] + (q[2] - bd->origin[1]) * bd->direction[1];
+            pz[i][k] = q[3];
+        }
+        snprintf(lab[i], sizeof lab[i], "target %.1f m", D[i]);
+        ps[i] = (msyn_series){.label = lab[i], .x = px[i], .y = pz[i], .n = r[i].n_path, .color = i + 1};
+        for (int j = 0; j < MSYN_ST_N; j++) {
+            for (int k = 0; k < m; k++)
+                ct[i][j][k] = fmax(0.0, r[i].gain[j] * s->C0[k * MSYN_ST_N + j]);
+            cs[i][j] = (msyn_series){.label = cname[j], .x = tt, .y = ct[i][j], .n = m, .color = j + 1};
+            cs[i][MSYN_ST_N + j] = (msyn_series){.x = tt, .y = ct[MAX_TARGETS][j], .n = m,
+                                                 .dashed = 1, .color = j + 1};
+        }
+        snprintf(title[i], sizeof title[i], "C(t) for %.1f m (dashed: recorded)", D[i]);
+        p[1 + i] = (msyn_panel){.title = title[i], .xlabel = "time (s)", .ylabel = "c",
+                                .series = cs[i], .n_series = 2 * MSYN_ST_N};
+    }
+    p[0] = (msyn_panel){.title = "ball paths", .xlabel = "distance ahead (m)", .ylabel = "height (m)",
+                        .series = ps, .n_series = nt};
+    return msyn_plot_lines(path, 450 * (1 + nt), 450, p, 1 + nt, 1 + nt, err, n);
+}
+
+int msyn_cmd_throw(int argc, char **argv)
+{
+    double D[MAX_TARGETS] = {0}, release = -1, restitution = 0.5, friction = 0.6;
+    int nt = 0;
+    const char *out = NULL, *report = NULL;
+    static const struct option opts[] = {
+        {"from-twin", no_argument, 0, 'T'},          {"target-distance", required_argument, 0, 'D'},
+        {"release-time", required_argument, 0, 'r'}, {"restitution", required_argument, 0, 'e'},
+        {"friction", required_argument, 0, 'f'},     {"report", required_argument, 0, 'R'},
+        {"out", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
+    optind = 1;
+    for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        switch (c) {
+        case 'T': break;
+        case 'D': {
+            char buf[256];
+            snprintf(buf, sizeof buf, "%s", optarg);
+            nt = 0;
+            for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+                if (nt == MAX_TARGETS) {
+                    fprintf(stderr, "msyn throw: --target-distance: at most %d targets\n", MAX_TARGETS);
+                    return MSYN_EXIT_BAD_INPUT;
+                }
+                if (msyn_cli_double("throw", "target-distance", tok, &D[nt]))
+                    return MSYN_EXIT_BAD_INPUT;
+                if (!(D[nt] > 0 && D[nt] <= 50)) {
+                    fprintf(stderr, "msyn throw: --target-distance %g must be in (0, 50] m\n", D[nt]);
+                    return MSYN_EXIT_BAD_INPUT;
+                }
+                nt++;
+            }
+            break;
+        }
+        case 'r':
+            if (msyn_cli_double("throw", "release-time", optarg, &release))
+                return MSYN_EXIT_BAD_INPUT;
+            break;
+        case 'e':
+            if (msyn_cli_double("throw", "restitution", optarg, &restitution))
+                return MSYN_EXIT_BAD_INPUT;
+            break;
+        case 'f':
+            if (msyn_cli_double("throw", "friction", optarg, &friction))
+                return MSYN_EXIT_BAD_INPUT;
+            break;
+        case 'R': report = optarg; break;
+        case 'o': out = optarg; break;
+        case 'h': help(stdout); return MSYN_EXIT_OK;
+        default: help(stderr); return MSYN_EXIT_BAD_INPUT;
+        }
+    }
+    if (!out || optind < argc) {
+        fprintf(stderr, "msyn throw: %s\n", out ? "unexpected argument" : "--out DIR is required");
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    if (!(restitution >= 0 && restitution <= 1) || !(friction >= 0)) {
+        fprintf(stderr, "msyn throw: --restitution must be in [0, 1], --friction >= 0\n");
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    if (nt && release >= 0) {
+        fprintf(stderr, "msyn throw: --release-time is adapted with --target-distance; give one\n");
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    if (release != -1 && !(release >= 0 && release <= 1.5)) {
+        fprintf(stderr, "msyn throw: --release-time must be in [0, 1.5] s (the throw)\n");
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    char err[512];
+    static msyn_skel_throw s;
+    int rc = msyn_skel_throw_init(&s, err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "msyn throw: %s\n", err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    s.ball_def.restitution = restitution;
+    s.ball_def.friction = friction;
+    static msyn_skel_throw_result res[MAX_TARGETS], nominal;
+    rc = msyn_skel_throw_eval(&s, NULL, release, 0.0, &nominal);
+    for (int i = 0; !rc && i < nt; i++)
+        rc = msyn_skel_throw_fit(&s, D[i], &res[i], err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "msyn throw: %s\n", err[0] ? err : msyn_strerror(rc));
+        msyn_skel_throw_free(&s);
+        return MSYN_EXIT_INTERNAL;
+    }
+    const msyn_ball_report *b = &nominal.report;
+    printf("recorded throw: release %.3f s at %.2f m/s, %.1f deg, %.2f m high; lands %.3f m "
+           "ahead after %.3f s\n", b->release_time_s, b->release_speed_mps, b->release_angle_deg,
+           b->release_pos[2], b->landing_distance_m, b->flight_time_s);
+    int hits = 0;
+    for (int i = 0; i < nt; i++) {
+        b = &res[i].report;
+        int hit = b->landed && b->landing_error_m < 0.1;
+        hits += hit;
+        printf("target %.2f m: gains %.2f %.2f %.2f %.2f %.2f, release %.3f s at %.2f m/s, %.1f deg; "
+               "lands %.3f m ahead, %.3f m from the centre: %s\n", D[i], res[i].gain[0],
+               res[i].gain[1], res[i].gain[2], res[i].gain[3], res[i].gain[4], b->release_time_s,
+               b->release_speed_mps, b->release_angle_deg, b->landing_distance_m,
+               b->landing_error_m, hit ? "hit (within 10 cm)" : "MISSED (more than 10 cm)");
+    }
+    if (msyn_cli_mkdir("throw", out)) {
+        msyn_skel_throw_free(&s);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    char path[4096];
+    json_object *o = json_object_new_object();
+    const double ones[MSYN_ST_N] = {1, 1, 1, 1, 1};
+    json_object_object_add(o, "recorded", ball_json(&nominal.report, 0, ones, MSYN_ST_N));
+    json_object *arr = json_object_new_array();
+    for (int i = 0; i < nt; i++)
+        json_object_array_add(arr, ball_json(&res[i].report, D[i], res[i].gain, MSYN_ST_N));
+    json_object_object_add(o, "targets", arr);
+    json_object_object_add(o, "targets_hit", json_object_new_int(hits));
+    // the first throw's fields at the top level: the target's if any, else the recorded one's
+    json_object *first = ball_json(nt ? &res[0].report : &nominal.report, nt ? D[0] : 0,
+                                   nt ? res[0].gain : ones, MSYN_ST_N);
+    json_object_object_foreach(first, key, val) json_object_object_add(o, key, json_object_get(val));
+    json_object_put(first);
+    rc = msyn_json_write_file(report ? report : msyn_cli_path(path, sizeof path, out, "report.json"),
+                              o, err, sizeof err);
+    json_object_put(o);
+    if (!rc)
+        rc = write_C(msyn_cli_path(path, sizeof path, out, "C_recorded.csv"), &s, ones, err, sizeof err);
+    for (int i = 0; !rc && i < nt; i++) {
+        char name[64];
+        snprintf(name, sizeof name, "C_adapted_%gm.csv", D[i]);
+        rc = write_C(msyn_cli_path(path, sizeof path, out, name), &s, res[i].gain, err, sizeof err);
+        snprintf(name, sizeof name, "ball_path_%gm.csv", D[i]);
+        if (!rc)
+            rc = write_path(msyn_cli_path(path, sizeof path, out, name), &res[i], err, sizeof err);
+    }
+    if (!rc) {
+        if (nt)
+            rc = plot(msyn_cli_path(path, sizeof path, out, "throws.png"), &s, res, D, nt, err, sizeof err);
+        else
+            rc = plot(msyn_cli_path(path, sizeof path, out, "throws.png"), &s, &nominal,
+                      &nominal.report.landing_distance_m, 1, err, sizeof err);
+    }
+    msyn_skel_throw_free(&s);
+    if (rc) {
+        fprintf(stderr, "msyn throw: %s\n", err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    return MSYN_EXIT_OK;
+}

@@ -1,0 +1,313 @@
+#include "skel_throw.h"
+#include "arm_muscles.h"
+#include "kinematic_drive.h"
+#include "skeleton_table.h"
+
+#include <math.h>
+#include <nlopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void ball_before(void *ctx, double t)
+{
+    msyn_skel_throw *s = ctx;
+    msyn_ball_before_step(&s->ball, t);
+}
+
+static void ball_after(void *ctx)
+{
+    msyn_skel_throw *s = ctx;
+    msyn_ball_after_step(&s->ball);
+}
+
+void msyn_skel_throw_free(msyn_skel_throw *s)
+{
+    if (s->ball_live)
+        msyn_ball_destroy(&s->ball);
+    msyn_throw_sim_free(&s->sim);
+    msyn_state_destroy(s->st);
+    msyn_model_destroy(s->model);
+    if (s->sk)
+        msyn_skeleton_destroy(s->sk);
+    msyn_twin_free(&s->tw);
+    free(s->target_time);
+    free(s->C0);
+    free(s->C);
+    memset(s, 0, sizeof *s);
+}
+
+// The ball's position in flight (released, not landed) every call.
+static void add_path(msyn_skel_throw_result *r, const msyn_ball *b, double t)
+{
+    if (!b->report.release_count || b->report.landed || r->n_path >= 400)
+        return;
+    const dReal *p = dBodyGetPosition(b->body);
+    double *row = r->path + 4 * r->n_path++;
+    row[0] = t, row[1] = p[0], row[2] = p[1], row[3] = p[2];
+}
+
+// One rollout: C from the gains, the ball created at the start pose, the throw,
+// then flight with the arm's last targets held; path sampled if r is given.
+static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *bd,
+                   msyn_skel_throw_result *r, double *peak_dir, double *peak_t)
+{
+    int N = MSYN_ST_N, nt = s->n_target;
+    for (int k = 0; k < nt; k++)
+        for (int j = 0; j < N; j++)
+            s->C[k * N + j] = fmax(0.0, (gain ? gain[j] : 1.0) * s->C0[k * N + j]);
+    msyn_throw_sim_reset(&s->sim, s->model, s->st, s->C, MSYN_INPUT_EXCITATION);
+    char err[256];
+    int rc = msyn_ball_create(&s->ball, s->sk->world, s->sk->body[s->hand], bd, err, sizeof err);
+    if (rc)
+        return rc;
+    s->ball_live = 1;
+    s->sim.before_step = ball_before;
+    s->sim.after_step = ball_after;
+    s->sim.step_ctx = s;
+    s->evaluations++;
+    double q[3], best = -1, dt = s->sim.def.dt;
+    if (r)
+        r->n_path = 0;
+    for (int k = 0; !rc && k + 1 < nt; k++) {
+        rc = msyn_throw_sim_interval(&s->sim, s->model, s->st, s->C + k * N, MSYN_INPUT_EXCITATION, q);
+        if (r)
+            add_path(r, &s->ball, s->target_time[k + 1]);
+        const dReal *v = dBodyGetLinearVel(s->ball.body);
+        double h = hypot(v[0], v[1]);
+        if (peak_dir && h > best) {
+            best = h;
+            peak_dir[0] = v[0] / h;
+            peak_dir[1] = v[1] / h;
+            *peak_t = s->target_time[k + 1];
+        }
+    }
+    double t = s->target_time[nt - 1];
+    long steps = lround(s->after / dt);
+    for (long i = 0; !rc && i < steps && !s->ball.report.landed; i++, t += dt) {
+        msyn_skeleton_drive(s->sk, dt);
+        if (msyn_apply(s->model, s->st, dt))
+            rc = MSYN_EDIVERGED;
+        msyn_ball_step(&s->ball, t, dt);
+        if (r && (i + 1) % 10 == 0)
+            add_path(r, &s->ball, t + dt);
+    }
+    if (r)
+        r->report = s->ball.report;
+    msyn_ball_destroy(&s->ball);
+    s->ball_live = 0;
+    s->sim.before_step = NULL;
+    s->sim.after_step = NULL;
+    return rc;
+}
+
+int msyn_skel_throw_init(msyn_skel_throw *s, char *err, size_t n)
+{
+    memset(s, 0, sizeof *s);
+    msyn_twin_def td = msyn_default_twin_def();
+    int rc = msyn_twin_make(&td, &s->tw, err, n);
+    if (rc)
+        return rc;
+    s->sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, n);
+    if (!s->sk) {
+        msyn_skel_throw_free(s);
+        return MSYN_EINVAL;
+    }
+    s->hand = msyn_skeleton_find_body(s->sk, "r_hand");
+    s->n_target = s->tw.n_target;
+    int nt = s->n_target, N = MSYN_ST_N;
+    s->target_time = malloc(sizeof(double) * (size_t)nt);
+    s->C0 = malloc(sizeof(double) * (size_t)nt * N);
+    s->C = malloc(sizeof(double) * (size_t)nt * N);
+    if (!s->target_time || !s->C0 || !s->C || s->hand < 0) {
+        msyn_skel_throw_free(s);
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    }
+    for (int k = 0; k < nt; k++) {
+        s->target_time[k] = k / td.target_rate;
+        for (int j = 0; j < N; j++)
+            s->C0[k * N + j] = msyn_twin_coeff(&s->tw, j, (double)k / (nt - 1));
+    }
+    // W of the six model muscles: the rows of their recorded channels
+    for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
+        int row = 0;
+        while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
+            row++;
+        for (int j = 0; j < N; j++)
+            s->W[i * N + j] = s->tw.W[row * N + j];
+    }
+    dJointID flex[3];
+    int fd[3];
+    for (int j = 0; j < 3; j++) {
+        flex[j] = msyn_skeleton_hinge(s->sk, msyn_skeleton_flexion_dofs[j]);
+        fd[j] = msyn_skeleton_find_dof(s->sk, msyn_skeleton_flexion_dofs[j]);
+    }
+    msyn_param_set_copy(&s->ps, &s->tw.truth);
+    rc = msyn_param_set_bind(&s->ps, msyn_arm_dof_names, flex, 3, err, n);
+    if (!rc) {
+        msyn_model_def md = msyn_param_set_model_def(&s->ps);
+        md.synergies = s->W;
+        md.n_synergies = N;
+        s->model = msyn_model_create(&md, err, n);
+        s->st = s->model ? msyn_state_create(s->model) : NULL;
+        if (!s->st)
+            rc = MSYN_EINVAL;
+    }
+    if (!rc) {
+        s->kin = (msyn_signal){.n_samples = nt, .n_channels = s->tw.n_dof, .time = s->target_time,
+                               .value = s->tw.kinematics};
+        msyn_throw_def def = {.skeleton = s->sk, .kinematics = &s->kin, .target_time = s->target_time,
+                              .target = s->tw.target_clean, .n_target = nt, .dt = 1e-3};
+        memcpy(def.flexion_dof, fd, sizeof fd);
+        rc = msyn_throw_sim_init(&s->sim, &def, s->model, err, n);
+    }
+    if (rc) {
+        msyn_skel_throw_free(s);
+        return rc;
+    }
+    s->after = 3.0;
+    // the throw direction: the ball's horizontal velocity at its fastest, never released
+    msyn_ball_def bd = msyn_default_ball_def();
+    bd.grip_offset[2] = -0.08;
+    bd.release_time = 1e9;
+    double dir[2] = {1, 0};
+    double origin[3];
+    msyn_throw_sim_reset(&s->sim, s->model, s->st, s->C0, MSYN_INPUT_EXCITATION);
+    msyn_skeleton_joint_centre(s->sk, 0, origin);
+    double t_peak = 0;
+    rc = rollout(s, NULL, &bd, NULL, dir, &t_peak);
+    if (rc) {
+        msyn_skel_throw_free(s);
+        return msyn_fail(err, n, rc, "throw: the recorded throw diverged");
+    }
+    bd.release_time = t_peak;
+    s->release0 = t_peak;
+    bd.direction[0] = dir[0];
+    bd.direction[1] = dir[1];
+    bd.origin[0] = origin[0];
+    bd.origin[1] = origin[1];
+    // "ahead" is then the way the recorded throw's ball goes: origin to its landing point
+    static msyn_skel_throw_result nom;
+    rc = rollout(s, NULL, &bd, &nom, NULL, NULL);
+    double dx = nom.report.landing_point[0] - origin[0], dy = nom.report.landing_point[1] - origin[1];
+    if (rc || !nom.report.landed || !(hypot(dx, dy) > 0.1)) {
+        msyn_skel_throw_free(s);
+        return msyn_fail(err, n, MSYN_EDIVERGED, "throw: the recorded throw does not land ahead");
+    }
+    bd.direction[0] = dx / hypot(dx, dy);
+    bd.direction[1] = dy / hypot(dx, dy);
+    bd.release_time = -1;
+    s->ball_def = bd;
+    return 0;
+}
+
+int msyn_skel_throw_eval(msyn_skel_throw *s, const double *gain, double release_time,
+                         double target_distance, msyn_skel_throw_result *r)
+{
+    msyn_ball_def bd = s->ball_def;
+    bd.target_distance = target_distance;
+    bd.release_time = release_time;
+    for (int j = 0; j < MSYN_ST_N; j++)
+        r->gain[j] = gain ? gain[j] : 1.0;
+    return rollout(s, gain, &bd, r, NULL, NULL);
+}
+
+typedef struct fit_ctx {
+    msyn_skel_throw *s;
+    double D;
+    msyn_skel_throw_result trial, best;
+    int failed;
+} fit_ctx;
+
+static double cost(unsigned nx, const double *x, double *grad, void *data)
+{
+    (void)grad;
+    fit_ctx *f = data;
+    if (msyn_skel_throw_eval(f->s, x, x[MSYN_ST_N], f->D, &f->trial) || !f->trial.report.landed) {
+        f->failed++;
+        return 1e6;
+    }
+    // distance to the target centre, origin + D direction
+    const msyn_ball_def *bd = &f->s->ball_def;
+    const double *p = f->trial.report.landing_point;
+    double e = hypot(p[0] - bd->origin[0] - f->D * bd->direction[0],
+                     p[1] - bd->origin[1] - f->D * bd->direction[1]), change = 0;
+    for (unsigned j = 0; j + 1 < nx; j++)
+        change += (x[j] - 1) * (x[j] - 1);
+    double effort = 0; // mean squared excitation W C
+    for (int k = 0; k < f->s->n_target; k++)
+        for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
+            double u = 0;
+            for (int j = 0; j < MSYN_ST_N; j++)
+                u += f->s->W[i * MSYN_ST_N + j] * f->s->C[k * MSYN_ST_N + j];
+            effort += u * u;
+        }
+    effort /= f->s->n_target * MSYN_ST_MUSCLES;
+    double c = e * e / 0.01 + 0.01 * change + 0.05 * effort;
+    f->trial.cost = c;
+    if (c < f->best.cost)
+        f->best = f->trial;
+    return c;
+}
+
+int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r, char *err,
+                        size_t n)
+{
+    if (!(D > 0) || !isfinite(D))
+        return msyn_fail(err, n, MSYN_EINVAL, "target distance %g m must be > 0", D);
+    static fit_ctx f; // large; one fit at a time per process
+    memset(&f, 0, sizeof f);
+    f.s = s;
+    f.D = D;
+    f.best.cost = INFINITY;
+    // the gains, then the release time (from the recorded throw's peak-speed release)
+    double x[MSYN_ST_N + 1], lo[MSYN_ST_N + 1], hi[MSYN_ST_N + 1];
+    for (int j = 0; j < MSYN_ST_N; j++)
+        x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0;
+    // start from the best of a coarse grid: one gain on every synergy x release time
+    x[MSYN_ST_N] = s->release0;
+    double best = INFINITY, g0 = 1, t0 = s->release0;
+    for (int a = 0; a < 6; a++)
+        for (int b = -5; b <= 5; b++) {
+            double xg[MSYN_ST_N + 1];
+            for (int j = 0; j < MSYN_ST_N; j++)
+                xg[j] = 0.75 + 0.3 * a;
+            xg[MSYN_ST_N] = s->release0 + 0.02 * b;
+            double c = cost(MSYN_ST_N + 1, xg, NULL, &f);
+            if (c < best)
+                best = c, g0 = xg[0], t0 = xg[MSYN_ST_N];
+        }
+    for (int j = 0; j < MSYN_ST_N; j++)
+        x[j] = g0;
+    x[MSYN_ST_N] = t0;
+    lo[MSYN_ST_N] = fmax(0.0, s->release0 - 0.3);
+    hi[MSYN_ST_N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
+    if (x[MSYN_ST_N] < lo[MSYN_ST_N] || x[MSYN_ST_N] > hi[MSYN_ST_N])
+        x[MSYN_ST_N] = 0.5 * (lo[MSYN_ST_N] + hi[MSYN_ST_N]);
+    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, MSYN_ST_N + 1);
+    nlopt_set_lower_bounds(o, lo);
+    nlopt_set_upper_bounds(o, hi);
+    nlopt_set_min_objective(o, cost, &f);
+    nlopt_set_xtol_rel(o, 1e-4);
+    double step[MSYN_ST_N + 1] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.05};
+    nlopt_set_initial_step(o, step);
+    double fx;
+    nlopt_set_stopval(o, 0.05); // within about 2 cm: enough
+    nlopt_set_maxeval(o, 120);
+    // restarts from the best so far while the error is above 2 cm
+    for (int round = 0; round < 3; round++) {
+        nlopt_optimize(o, x, &fx);
+        if (f.best.cost < 0.05)
+            break;
+        memcpy(x, f.best.gain, sizeof(double) * MSYN_ST_N);
+        x[MSYN_ST_N] = fmin(hi[MSYN_ST_N], fmax(lo[MSYN_ST_N], f.best.report.release_time_s));
+    }
+    nlopt_destroy(o);
+    if (!isfinite(f.best.cost))
+        return msyn_fail(err, n, MSYN_EOPTIM, "throw: no adapted throw landed");
+    // the best throw again, with the target mat and the path
+    int rc = msyn_skel_throw_eval(s, f.best.gain, f.best.report.release_time_s, D, r);
+    r->cost = f.best.cost;
+    if (rc)
+        return msyn_fail(err, n, rc, "throw: the adapted throw diverged");
+    return 0;
+}
