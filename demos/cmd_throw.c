@@ -6,6 +6,7 @@
 #include "json_file.h"
 #include "plot.h"
 #include "skel_throw.h"
+#include "throw_frames.h"
 
 #include <getopt.h>
 #include <json.h>
@@ -20,7 +21,8 @@ static void help(FILE *fp)
 {
     fprintf(fp,
             "usage: msyn throw [--from-twin] [--target-distance D[,D...]] [--release-time S]\n"
-            "                  [--restitution E] [--friction MU] [--report FILE.json] --out DIR\n\n"
+            "                  [--restitution E] [--friction MU] [--report FILE.json] [--frames]\n"
+            "                  --out DIR\n\n"
             "The recorded twin's throw on the skeleton (hidden parameters P*, synergies W*,\n"
             "coefficients C*(t), the other DOF following the recorded motion) with a size-5\n"
             "football (0.43 kg, r 0.11 m) in the right hand, released at peak hand speed along\n"
@@ -33,6 +35,8 @@ static void help(FILE *fp)
             "  --restitution E      ball bounce, [0, 1] (default 0.5)\n"
             "  --friction MU        ball friction, >= 0 (default 0.6)\n"
             "  --report FILE.json   the ball report (default DIR/report.json)\n"
+            "  --frames             pictures (cairo, side view) of the first target's throw (or the\n"
+            "                       recorded one): DIR/frames/frame_NNN.png every 20 ms, DIR/strip.png\n"
             "Writes DIR/report.json, DIR/C_recorded.csv, and per target DIR/C_adapted_<D>m.csv,\n"
             "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
 }
@@ -138,18 +142,20 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
 int msyn_cmd_throw(int argc, char **argv)
 {
     double D[MAX_TARGETS] = {0}, release = -1, restitution = 0.5, friction = 0.6;
-    int nt = 0;
+    int nt = 0, frames = 0;
     const char *out = NULL, *report = NULL;
     static const struct option opts[] = {
         {"from-twin", no_argument, 0, 'T'},          {"target-distance", required_argument, 0, 'D'},
         {"release-time", required_argument, 0, 'r'}, {"restitution", required_argument, 0, 'e'},
         {"friction", required_argument, 0, 'f'},     {"report", required_argument, 0, 'R'},
         {"out", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
+        {"frames", no_argument, 0, 'F'},
         {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
         switch (c) {
         case 'T': break;
+        case 'F': frames = 1; break;
         case 'D': {
             char buf[256];
             snprintf(buf, sizeof buf, "%s", optarg);
@@ -273,6 +279,31 @@ int msyn_cmd_throw(int argc, char **argv)
         else
             rc = plot(msyn_cli_path(path, sizeof path, out, "throws.png"), &s, &nominal,
                       &nominal.report.landing_distance_m, 1, err, sizeof err);
+    }
+    if (!rc && frames) { // the first throw again, captured from 0.5 s on
+        static msyn_frames fr;
+        static msyn_skel_throw_result again;
+        memset(&fr, 0, sizeof fr);
+        fr.t_from = 0.5;
+        s.on_sample = msyn_frames_capture;
+        s.sample_ctx = &fr;
+        rc = nt ? msyn_skel_throw_eval(&s, res[0].gain, res[0].report.release_time_s, D[0], &again)
+                : msyn_skel_throw_eval(&s, NULL, release, 0.0, &again);
+        s.on_sample = NULL;
+        char title[128], fdir[4096];
+        if (nt)
+            snprintf(title, sizeof title, "throw to a %.1f m target (landed %.2f m)", D[0],
+                     again.report.landing_distance_m);
+        else
+            snprintf(title, sizeof title, "recorded throw (landed %.2f m)", again.report.landing_distance_m);
+        msyn_cli_path(fdir, sizeof fdir, out, "frames");
+        if (rc)
+            snprintf(err, sizeof err, "the throw for the frames failed");
+        else if (msyn_cli_mkdir("throw", fdir))
+            rc = MSYN_EIO, snprintf(err, sizeof err, "cannot create the frames directory");
+        else
+            rc = msyn_frames_write(&fr, fdir, 2, msyn_cli_path(path, sizeof path, out, "strip.png"),
+                                   title, err, sizeof err);
     }
     msyn_skel_throw_free(&s);
     if (rc) {

@@ -72,6 +72,8 @@ static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *
         rc = msyn_throw_sim_interval(&s->sim, s->model, s->st, s->C + k * N, MSYN_INPUT_EXCITATION, q);
         if (r)
             add_path(r, &s->ball, s->target_time[k + 1]);
+        if (s->on_sample)
+            s->on_sample(s->sample_ctx, s, s->target_time[k + 1]);
         const dReal *v = dBodyGetLinearVel(s->ball.body);
         double h = hypot(v[0], v[1]);
         if (peak_dir && h > best) {
@@ -90,6 +92,8 @@ static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *
         msyn_ball_step(&s->ball, t, dt);
         if (r && (i + 1) % 10 == 0)
             add_path(r, &s->ball, t + dt);
+        if (s->on_sample && (i + 1) % 10 == 0)
+            s->on_sample(s->sample_ctx, s, t + dt);
     }
     if (r)
         r->report = s->ball.report;

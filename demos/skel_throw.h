@@ -36,6 +36,9 @@ typedef struct msyn_skel_throw {
     double after;             ///< s of flight simulated after the throw's last sample
     double release0;          ///< the recorded throw's release: its peak hand speed (s)
     int evaluations;
+    /// Optional: called at every sample of a throw (10 ms) and of the flight after it.
+    void (*on_sample)(void *ctx, const struct msyn_skel_throw *s, double t);
+    void *sample_ctx;
 } msyn_skel_throw;
 
 /// One throw's outcome; path rows (t, x, y, z) every 10 ms from release to landing.

@@ -63,7 +63,7 @@ static void recorded_throw_releases_once(void **s)
 static void adapted_throw_hits_2m(void **s)
 {
     (void)s;
-    assert_int_equal(run("throw --from-twin --target-distance 2 --out $D/t2"), 0);
+    assert_int_equal(run("throw --from-twin --target-distance 2 --frames --out $D/t2"), 0);
     char p[512];
     snprintf(p, sizeof p, "%s/t2/report.json", dir);
     json_object *o = json_object_from_file(p), *v, *t;
@@ -79,7 +79,8 @@ static void adapted_throw_hits_2m(void **s)
     assert_true(e < 0.1);
     json_object_put(o);
     assert_true(exists("t2/C_adapted_2m.csv") && exists("t2/C_recorded.csv") &&
-                exists("t2/ball_path_2m.csv") && exists("t2/throws.png"));
+                exists("t2/ball_path_2m.csv") && exists("t2/throws.png") &&
+                exists("t2/strip.png") && exists("t2/frames/frame_000.png"));
 }
 
 static void bad_input(void **s)
