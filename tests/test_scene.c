@@ -7,6 +7,10 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
 #include "scene_job.h"
 
@@ -61,11 +65,44 @@ static void stronger_swing_stays_stable(void **s)
     assert_int_equal(msyn_scene_job_run(&d, &r, err, sizeof err), MSYN_EINVAL);
 }
 
+static int sh(const char *fmt, const char *a, const char *b)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, fmt, a, b);
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void command_line(void **s)
+{
+    (void)s;
+    const char *msyn = getenv("MSYN");
+    if (!msyn)
+        skip();
+    char dir[] = "/tmp/msyn_scene_XXXXXX", p[256];
+    assert_non_null(mkdtemp(dir));
+    struct stat sb;
+    assert_int_equal(sh("%s scene --duration 1 --out %s/ok > /dev/null", msyn, dir), 0);
+    snprintf(p, sizeof p, "%s/ok/scene.csv", dir);
+    assert_int_equal(stat(p, &sb), 0);
+    snprintf(p, sizeof p, "%s/ok/scene.json", dir);
+    assert_int_equal(stat(p, &sb), 0);
+    const char *bad[] = {"%s scene --duration -1 --out %s/bad 2> /dev/null",
+                         "%s scene --boxes 99 --out %s/bad 2> /dev/null",
+                         "%s scene --friction x --out %s/bad 2> /dev/null"};
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(sh(bad[i], msyn, dir), 2);
+    snprintf(p, sizeof p, "%s/bad", dir);
+    assert_int_not_equal(stat(p, &sb), 0);
+    assert_int_equal(sh("rm -rf %s%s", dir, ""), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(strikes_without_blow_up),
         cmocka_unit_test(stronger_swing_stays_stable),
+        cmocka_unit_test(command_line),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
