@@ -27,9 +27,10 @@ static void help(FILE *fp)
             "coefficients C*(t), the other DOF following the recorded motion) with a size-5\n"
             "football (0.43 kg, r 0.11 m) in the right hand, released at peak hand speed along\n"
             "the throw direction; free flight, ground and target contacts through ODE.\n"
-            "  --target-distance D  adapt C(t) (one gain per synergy, W fixed) and the release\n"
+            "  --target-distance D  adapt C(t) (W fixed) and the release\n"
             "                       time so the ball lands on a target D m ahead (up to 4 targets,\n"
-            "                       comma separated); cost = landing error + change from C*(t)\n"
+            "                       comma separated): c_j(t) = g_j c*_j(t - s_j); cost = landing\n"
+            "                       error + change from C*(t)\n"
             "                       + effort. Reports whether each lands within 10 cm.\n"
             "  --release-time S     without a target: release at S s instead of at peak speed\n"
             "  --restitution E      ball bounce, [0, 1] (default 0.5)\n"
@@ -41,7 +42,8 @@ static void help(FILE *fp)
             "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
 }
 
-static json_object *ball_json(const msyn_ball_report *b, double D, const double *gain, int n)
+static json_object *ball_json(const msyn_ball_report *b, double D, const double *gain,
+                              const double *shift, int n)
 {
     json_object *o = json_object_new_object();
 #define NUM(k, v) json_object_object_add(o, k, isfinite(v) ? json_object_new_double(v) : NULL)
@@ -62,12 +64,16 @@ static json_object *ball_json(const msyn_ball_report *b, double D, const double 
     for (int j = 0; j < n; j++)
         json_object_array_add(g, json_object_new_double(gain[j]));
     json_object_object_add(o, "synergy_gains", g);
+    json_object *sh = json_object_new_array();
+    for (int j = 0; j < n; j++)
+        json_object_array_add(sh, json_object_new_double(shift[j]));
+    json_object_object_add(o, "synergy_shifts_s", sh);
 #undef NUM
     return o;
 }
 
-static int write_C(const char *path, const msyn_skel_throw *s, const double *gain, char *err,
-                   size_t n)
+static int write_C(const char *path, const msyn_skel_throw *s, const msyn_skel_throw_result *r,
+                   char *err, size_t n)
 {
     const char *names[1 + MSYN_ST_N] = {"time_s", "c1", "c2", "c3", "c4", "c5"};
     msyn_table t;
@@ -77,7 +83,7 @@ static int write_C(const char *path, const msyn_skel_throw *s, const double *gai
     for (int k = 0; k < s->n_target; k++) {
         t.data[k * (1 + MSYN_ST_N)] = s->target_time[k];
         for (int j = 0; j < MSYN_ST_N; j++)
-            t.data[k * (1 + MSYN_ST_N) + 1 + j] = fmax(0.0, gain[j] * s->C0[k * MSYN_ST_N + j]);
+            t.data[k * (1 + MSYN_ST_N) + 1 + j] = msyn_skel_throw_coeff(s, r, k, j);
     }
     rc = msyn_table_write(path, &t, 9, err, n);
     msyn_table_free(&t);
@@ -125,7 +131,7 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
         ps[i] = (msyn_series){.label = lab[i], .x = px[i], .y = pz[i], .n = r[i].n_path, .color = i + 1};
         for (int j = 0; j < MSYN_ST_N; j++) {
             for (int k = 0; k < m; k++)
-                ct[i][j][k] = fmax(0.0, r[i].gain[j] * s->C0[k * MSYN_ST_N + j]);
+                ct[i][j][k] = msyn_skel_throw_coeff(s, &r[i], k, j);
             cs[i][j] = (msyn_series){.label = cname[j], .x = tt, .y = ct[i][j], .n = m, .color = j + 1};
             cs[i][MSYN_ST_N + j] = (msyn_series){.x = tt, .y = ct[MAX_TARGETS][j], .n = m,
                                                  .dashed = 1, .color = j + 1};
@@ -236,9 +242,11 @@ int msyn_cmd_throw(int argc, char **argv)
         b = &res[i].report;
         int hit = b->landed && b->landing_error_m < 0.1;
         hits += hit;
-        printf("target %.2f m: gains %.2f %.2f %.2f %.2f %.2f, release %.3f s at %.2f m/s, %.1f deg; "
-               "lands %.3f m ahead, %.3f m from the centre: %s\n", D[i], res[i].gain[0],
-               res[i].gain[1], res[i].gain[2], res[i].gain[3], res[i].gain[4], b->release_time_s,
+        printf("target %.2f m: gains %.2f %.2f %.2f %.2f %.2f, shifts (ms) %.0f %.0f %.0f %.0f %.0f, "
+               "release %.3f s at %.2f m/s, %.1f deg; lands %.3f m ahead, %.3f m from the centre: "
+               "%s\n", D[i], res[i].gain[0], res[i].gain[1], res[i].gain[2], res[i].gain[3],
+               res[i].gain[4], 1e3 * res[i].shift[0], 1e3 * res[i].shift[1], 1e3 * res[i].shift[2],
+               1e3 * res[i].shift[3], 1e3 * res[i].shift[4], b->release_time_s,
                b->release_speed_mps, b->release_angle_deg, b->landing_distance_m,
                b->landing_error_m, hit ? "hit (within 10 cm)" : "MISSED (more than 10 cm)");
     }
@@ -248,27 +256,27 @@ int msyn_cmd_throw(int argc, char **argv)
     }
     char path[4096];
     json_object *o = json_object_new_object();
-    const double ones[MSYN_ST_N] = {1, 1, 1, 1, 1};
-    json_object_object_add(o, "recorded", ball_json(&nominal.report, 0, ones, MSYN_ST_N));
+    const double ones[MSYN_ST_N] = {1, 1, 1, 1, 1}, zeros[MSYN_ST_N] = {0};
+    json_object_object_add(o, "recorded", ball_json(&nominal.report, 0, ones, zeros, MSYN_ST_N));
     json_object *arr = json_object_new_array();
     for (int i = 0; i < nt; i++)
-        json_object_array_add(arr, ball_json(&res[i].report, D[i], res[i].gain, MSYN_ST_N));
+        json_object_array_add(arr, ball_json(&res[i].report, D[i], res[i].gain, res[i].shift, MSYN_ST_N));
     json_object_object_add(o, "targets", arr);
     json_object_object_add(o, "targets_hit", json_object_new_int(hits));
     // the first throw's fields at the top level: the target's if any, else the recorded one's
     json_object *first = ball_json(nt ? &res[0].report : &nominal.report, nt ? D[0] : 0,
-                                   nt ? res[0].gain : ones, MSYN_ST_N);
+                                   nt ? res[0].gain : ones, nt ? res[0].shift : zeros, MSYN_ST_N);
     json_object_object_foreach(first, key, val) json_object_object_add(o, key, json_object_get(val));
     json_object_put(first);
     rc = msyn_json_write_file(report ? report : msyn_cli_path(path, sizeof path, out, "report.json"),
                               o, err, sizeof err);
     json_object_put(o);
     if (!rc)
-        rc = write_C(msyn_cli_path(path, sizeof path, out, "C_recorded.csv"), &s, ones, err, sizeof err);
+        rc = write_C(msyn_cli_path(path, sizeof path, out, "C_recorded.csv"), &s, NULL, err, sizeof err);
     for (int i = 0; !rc && i < nt; i++) {
         char name[64];
         snprintf(name, sizeof name, "C_adapted_%gm.csv", D[i]);
-        rc = write_C(msyn_cli_path(path, sizeof path, out, name), &s, res[i].gain, err, sizeof err);
+        rc = write_C(msyn_cli_path(path, sizeof path, out, name), &s, &res[i], err, sizeof err);
         snprintf(name, sizeof name, "ball_path_%gm.csv", D[i]);
         if (!rc)
             rc = write_path(msyn_cli_path(path, sizeof path, out, name), &res[i], err, sizeof err);
@@ -287,8 +295,11 @@ int msyn_cmd_throw(int argc, char **argv)
         fr.t_from = 0.5;
         s.on_sample = msyn_frames_capture;
         s.sample_ctx = &fr;
+        if (nt)
+            memcpy(s.shift, res[0].shift, sizeof s.shift);
         rc = nt ? msyn_skel_throw_eval(&s, res[0].gain, res[0].report.release_time_s, D[0], &again)
                 : msyn_skel_throw_eval(&s, NULL, release, 0.0, &again);
+        memset(s.shift, 0, sizeof s.shift);
         s.on_sample = NULL;
         char title[128], fdir[4096];
         if (nt)

@@ -54,7 +54,10 @@ static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *
     int N = MSYN_ST_N, nt = s->n_target;
     for (int k = 0; k < nt; k++)
         for (int j = 0; j < N; j++)
-            s->C[k * N + j] = fmax(0.0, (gain ? gain[j] : 1.0) * s->C0[k * N + j]);
+            s->C[k * N + j] = fmax(0.0, (gain ? gain[j] : 1.0) *
+                                            (s->shift[j] == 0.0 ? s->C0[k * N + j]
+                                             : msyn_twin_coeff(&s->tw, j, (s->target_time[k] - s->shift[j]) /
+                                                                          s->target_time[nt - 1])));
     msyn_throw_sim_reset(&s->sim, s->model, s->st, s->C, MSYN_INPUT_EXCITATION);
     char err[256];
     int rc = msyn_ball_create(&s->ball, s->sk->world, s->sk->body[s->hand], bd, err, sizeof err);
@@ -211,8 +214,16 @@ int msyn_skel_throw_eval(msyn_skel_throw *s, const double *gain, double release_
     bd.target_distance = target_distance;
     bd.release_time = release_time;
     for (int j = 0; j < MSYN_ST_N; j++)
-        r->gain[j] = gain ? gain[j] : 1.0;
+        r->gain[j] = gain ? gain[j] : 1.0, r->shift[j] = s->shift[j];
     return rollout(s, gain, &bd, r, NULL, NULL);
+}
+
+double msyn_skel_throw_coeff(const msyn_skel_throw *s, const msyn_skel_throw_result *r, int k, int j)
+{
+    if (!r)
+        return s->C0[k * MSYN_ST_N + j];
+    double tau = (s->target_time[k] - r->shift[j]) / s->target_time[s->n_target - 1];
+    return fmax(0.0, r->gain[j] * msyn_twin_coeff(&s->tw, j, tau));
 }
 
 typedef struct fit_ctx {
@@ -226,7 +237,11 @@ static double cost(unsigned nx, const double *x, double *grad, void *data)
 {
     (void)grad;
     fit_ctx *f = data;
-    if (msyn_skel_throw_eval(f->s, x, x[MSYN_ST_N], f->D, &f->trial) || !f->trial.report.landed) {
+    for (int j = 0; j < MSYN_ST_N; j++)
+        f->s->shift[j] = x[MSYN_ST_N + 1 + j];
+    int bad = msyn_skel_throw_eval(f->s, x, x[MSYN_ST_N], f->D, &f->trial);
+    memset(f->s->shift, 0, sizeof f->s->shift);
+    if (bad || !f->trial.report.landed) {
         f->failed++;
         return 1e6;
     }
@@ -235,8 +250,9 @@ static double cost(unsigned nx, const double *x, double *grad, void *data)
     const double *p = f->trial.report.landing_point;
     double e = hypot(p[0] - bd->origin[0] - f->D * bd->direction[0],
                      p[1] - bd->origin[1] - f->D * bd->direction[1]), change = 0;
-    for (unsigned j = 0; j + 1 < nx; j++)
-        change += (x[j] - 1) * (x[j] - 1);
+    for (int j = 0; j < MSYN_ST_N; j++) // a gain of 2 or a shift of 50 ms cost alike
+        change += (x[j] - 1) * (x[j] - 1) + pow(x[MSYN_ST_N + 1 + j] / 0.05, 2);
+    (void)nx;
     double effort = 0; // mean squared excitation W C
     for (int k = 0; k < f->s->n_target; k++)
         for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
@@ -246,7 +262,7 @@ static double cost(unsigned nx, const double *x, double *grad, void *data)
             effort += u * u;
         }
     effort /= f->s->n_target * MSYN_ST_MUSCLES;
-    double c = e * e / 0.01 + 0.01 * change + 0.05 * effort;
+    double c = e * e / 0.01 + 0.002 * change + 0.01 * effort;
     f->trial.cost = c;
     if (c < f->best.cost)
         f->best = f->trial;
@@ -264,19 +280,22 @@ int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r,
     f.D = D;
     f.best.cost = INFINITY;
     // the gains, then the release time (from the recorded throw's peak-speed release)
-    double x[MSYN_ST_N + 1], lo[MSYN_ST_N + 1], hi[MSYN_ST_N + 1];
-    for (int j = 0; j < MSYN_ST_N; j++)
+    enum { NX = 2 * MSYN_ST_N + 1 };
+    double x[NX], lo[NX], hi[NX];
+    for (int j = 0; j < MSYN_ST_N; j++) {
         x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0;
+        x[MSYN_ST_N + 1 + j] = 0.0, lo[MSYN_ST_N + 1 + j] = -0.15, hi[MSYN_ST_N + 1 + j] = 0.15;
+    }
     // start from the best of a coarse grid: one gain on every synergy x release time
     x[MSYN_ST_N] = s->release0;
     double best = INFINITY, g0 = 1, t0 = s->release0;
     for (int a = 0; a < 6; a++)
         for (int b = -5; b <= 5; b++) {
-            double xg[MSYN_ST_N + 1];
+            double xg[NX] = {0};
             for (int j = 0; j < MSYN_ST_N; j++)
                 xg[j] = 0.75 + 0.3 * a;
             xg[MSYN_ST_N] = s->release0 + 0.02 * b;
-            double c = cost(MSYN_ST_N + 1, xg, NULL, &f);
+            double c = cost(NX, xg, NULL, &f);
             if (c < best)
                 best = c, g0 = xg[0], t0 = xg[MSYN_ST_N];
         }
@@ -287,29 +306,32 @@ int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r,
     hi[MSYN_ST_N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
     if (x[MSYN_ST_N] < lo[MSYN_ST_N] || x[MSYN_ST_N] > hi[MSYN_ST_N])
         x[MSYN_ST_N] = 0.5 * (lo[MSYN_ST_N] + hi[MSYN_ST_N]);
-    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, MSYN_ST_N + 1);
+    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, NX);
     nlopt_set_lower_bounds(o, lo);
     nlopt_set_upper_bounds(o, hi);
     nlopt_set_min_objective(o, cost, &f);
     nlopt_set_xtol_rel(o, 1e-4);
-    double step[MSYN_ST_N + 1] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.05};
+    double step[NX] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.05, 0.03, 0.03, 0.03, 0.03, 0.03};
     nlopt_set_initial_step(o, step);
     double fx;
     nlopt_set_stopval(o, 0.05); // within about 2 cm: enough
-    nlopt_set_maxeval(o, 120);
+    nlopt_set_maxeval(o, 150);
     // restarts from the best so far while the error is above 2 cm
     for (int round = 0; round < 3; round++) {
         nlopt_optimize(o, x, &fx);
         if (f.best.cost < 0.05)
             break;
         memcpy(x, f.best.gain, sizeof(double) * MSYN_ST_N);
+        memcpy(x + MSYN_ST_N + 1, f.best.shift, sizeof(double) * MSYN_ST_N);
         x[MSYN_ST_N] = fmin(hi[MSYN_ST_N], fmax(lo[MSYN_ST_N], f.best.report.release_time_s));
     }
     nlopt_destroy(o);
     if (!isfinite(f.best.cost))
         return msyn_fail(err, n, MSYN_EOPTIM, "throw: no adapted throw landed");
     // the best throw again, with the target mat and the path
+    memcpy(s->shift, f.best.shift, sizeof s->shift);
     int rc = msyn_skel_throw_eval(s, f.best.gain, f.best.report.release_time_s, D, r);
+    memset(s->shift, 0, sizeof s->shift);
     r->cost = f.best.cost;
     if (rc)
         return msyn_fail(err, n, rc, "throw: the adapted throw diverged");
