@@ -16,5 +16,6 @@ void bench_muscle(void);
 void bench_synergy(void);
 void bench_skeleton(void);
 void bench_pipeline(void);
+void bench_throw(void);
 
 #endif
