@@ -12,13 +12,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "test_dir.h"
 #include "arm_muscles.h"
 #include "bench_arm.h"
 #include "csv_table.h"
 #include "musculotendon.h"
 #include "param_file.h"
 
-static char dir[] = "/tmp/msyn_cmdsim_XXXXXX";
 static const char *msyn;
 
 static const char *path(const char *name)
@@ -26,7 +26,7 @@ static const char *path(const char *name)
     static char buf[4][256];
     static int k;
     k = (k + 1) % 4;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
+    snprintf(buf[k], sizeof buf[k], "%s/%s", test_dir, name);
     return buf[k];
 }
 
@@ -37,11 +37,11 @@ static void put(const char *name, const char *text)
     fclose(fp);
 }
 
-// Run msyn with args; stderr to dir/err.txt. Returns the exit status.
+// Run msyn with args; stderr to test_dir/err.txt. Returns the exit status.
 static int run(const char *args)
 {
     char cmd[2048];
-    snprintf(cmd, sizeof cmd, "%s %s 2> %s/err.txt > /dev/null", msyn, args, dir);
+    snprintf(cmd, sizeof cmd, "%s %s 2> %s/err.txt > /dev/null", msyn, args, test_dir);
     int st = system(cmd);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
@@ -213,19 +213,10 @@ static void bad_input(void **s)
 
 static int setup(void **s)
 {
-    (void)s;
     msyn = getenv("MSYN") ? getenv("MSYN") : "build/msyn";
-    if (!mkdtemp(dir))
+    if (test_dir_setup(s))
         return -1;
-    return setenv("D", dir, 1);
-}
-
-static int teardown(void **s)
-{
-    (void)s;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return setenv("D", test_dir, 1);
 }
 
 int main(void)
@@ -234,5 +225,5 @@ int main(void)
                                        cmocka_unit_test(synergies_and_params),
                                        cmocka_unit_test(skeleton_model),
                                        cmocka_unit_test(bad_input)};
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, setup, test_dir_teardown);
 }

@@ -9,15 +9,15 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "test_dir.h"
 #include "csv_table.h"
 #include "errors.h"
 
-static char dir[] = "/tmp/msyn_csv_XXXXXX";
 
 static const char *write_file(const char *name, const char *text)
 {
     static char path[256];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(path, sizeof path, "%s/%s", test_dir, name);
     FILE *fp = fopen(path, "w");
     fputs(text, fp);
     fclose(fp);
@@ -40,7 +40,7 @@ static void round_trip(void **s)
     assert_int_equal(msyn_table_column(&t, "x"), -1);
     assert_int_equal(msyn_table_line(&t, 2), 5); // the blank line 4 is skipped
     char out[256];
-    snprintf(out, sizeof out, "%s/b.csv", dir);
+    snprintf(out, sizeof out, "%s/b.csv", test_dir);
     assert_int_equal(msyn_table_write(out, &t, 17, err, sizeof err), 0);
     msyn_table u;
     assert_int_equal(msyn_table_read(out, 0, &u, err, sizeof err), 0);
@@ -110,7 +110,7 @@ static void failed_write_leaves_nothing(void **s)
     const char *names[] = {"time_s"};
     assert_int_equal(msyn_table_init(&t, 1, 1, names, NULL, NULL), 0);
     char err[256];
-    assert_int_equal(msyn_table_write("/nonexistent/dir/out.csv", &t, 9, err, sizeof err), MSYN_EIO);
+    assert_int_equal(msyn_table_write("/nonexistent/test_dir/out.csv", &t, 9, err, sizeof err), MSYN_EIO);
     assert_non_null(strstr(err, "cannot write"));
     msyn_table_free(&t);
 }
@@ -159,25 +159,11 @@ static void wide_header(void **s)
     assert_non_null(strstr(err, "dup.csv:1:35: column 'q' appears twice"));
 }
 
-static int setup(void **s)
-{
-    (void)s;
-    return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **s)
-{
-    (void)s;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(round_trip), cmocka_unit_test(labels),
                                        cmocka_unit_test(malformed),
                                        cmocka_unit_test(failed_write_leaves_nothing),
                                        cmocka_unit_test(wide_header)};
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_dir_setup, test_dir_teardown);
 }

@@ -10,16 +10,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "test_dir.h"
 #include "arm_muscles.h"
 #include "errors.h"
 #include "param_file.h"
 
-static char dir[] = "/tmp/msyn_params_XXXXXX";
 
 static const char *put(const char *text)
 {
     static char path[256];
-    snprintf(path, sizeof path, "%s/p.json", dir);
+    snprintf(path, sizeof path, "%s/p.json", test_dir);
     FILE *fp = fopen(path, "w");
     fputs(text, fp);
     fclose(fp);
@@ -63,7 +63,7 @@ static void round_trip(void **s)
     a.muscles[2].q_rest = 0.123456789;
     a.muscles[3].moment_arm_slope = -0.25;
     char path[256], err[256];
-    snprintf(path, sizeof path, "%s/out.json", dir);
+    snprintf(path, sizeof path, "%s/out.json", test_dir);
     assert_int_equal(msyn_param_set_write(path, &a, err, sizeof err), 0);
     assert_int_equal(msyn_param_set_read(path, &b, err, sizeof err), 0);
     assert_int_equal(b.n_muscles, 6);
@@ -154,23 +154,9 @@ static void refused(void **s)
     assert_int_equal(msyn_param_set_read("/nonexistent.json", &ps, err, sizeof err), MSYN_EIO);
 }
 
-static int setup(void **s)
-{
-    (void)s;
-    return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **s)
-{
-    (void)s;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(round_trip), cmocka_unit_test(valid_one_muscle),
                                        cmocka_unit_test(refused)};
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_dir_setup, test_dir_teardown);
 }

@@ -5,6 +5,8 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+
+#include "test_dir.h"
 #include <json.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,13 +15,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static char dir[] = "/tmp/msyn_pipeline_XXXXXX";
 static const char *msyn;
 
 static int run(const char *args)
 {
     char cmd[16384];
-    snprintf(cmd, sizeof cmd, "%s %s > %s/out.txt 2> %s/err.txt", msyn, args, dir, dir);
+    snprintf(cmd, sizeof cmd, "%s %s > %s/out.txt 2> %s/err.txt", msyn, args, test_dir, test_dir);
     int st = system(cmd);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
@@ -27,7 +28,7 @@ static int run(const char *args)
 static int err_has(const char *text)
 {
     char path[300], buf[8192] = "";
-    snprintf(path, sizeof path, "%s/err.txt", dir);
+    snprintf(path, sizeof path, "%s/err.txt", test_dir);
     FILE *fp = fopen(path, "r");
     size_t n = fread(buf, 1, sizeof buf - 1, fp);
     buf[n] = '\0';
@@ -69,9 +70,9 @@ static void demo_on_the_twin(void **s)
 {
     (void)s;
     char args[600], path[400];
-    snprintf(args, sizeof args, "demo --out %s/a", dir);
+    snprintf(args, sizeof args, "demo --out %s/a", test_dir);
     assert_int_equal(run(args), 0);
-    snprintf(path, sizeof path, "%s/a/report.json", dir);
+    snprintf(path, sizeof path, "%s/a/report.json", test_dir);
     json_object *r = json_object_from_file(path);
     assert_non_null(r);
     static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
@@ -93,28 +94,28 @@ static void demo_on_the_twin(void **s)
                            "params_calibrated.json", "angles_raw.png", "angles_calibrated.png",
                            "angles_adapted.png", "coefficients.png", "synergies.png"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-        snprintf(path, sizeof path, "%s/a/%s", dir, files[i]);
+        snprintf(path, sizeof path, "%s/a/%s", test_dir, files[i]);
         if (access(path, F_OK) != 0)
             fail_msg("missing %s", path);
     }
     // deterministic: the same report bytes (timings aside) and the same trajectories
-    snprintf(args, sizeof args, "demo --out %s/b", dir);
+    snprintf(args, sizeof args, "demo --out %s/b", test_dir);
     assert_int_equal(run(args), 0);
     char pa[400], pb[400];
-    snprintf(pa, sizeof pa, "%s/a/report.json", dir);
-    snprintf(pb, sizeof pb, "%s/b/report.json", dir);
+    snprintf(pa, sizeof pa, "%s/a/report.json", test_dir);
+    snprintf(pb, sizeof pb, "%s/b/report.json", test_dir);
     char *ra = untimed(pa), *rb = untimed(pb);
     assert_non_null(ra);
     assert_string_equal(ra, rb);
     free(ra), free(rb);
-    snprintf(args, sizeof args, "cmp -s %s/a/trajectories.csv %s/b/trajectories.csv", dir, dir);
+    snprintf(args, sizeof args, "cmp -s %s/a/trajectories.csv %s/b/trajectories.csv", test_dir, test_dir);
     assert_int_equal(system(args), 0);
 }
 
 static void put(const char *name, const char *text)
 {
     char path[400];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(path, sizeof path, "%s/%s", test_dir, name);
     FILE *fp = fopen(path, "w");
     fputs(text, fp);
     fclose(fp);
@@ -133,7 +134,7 @@ static void bad_input(void **s)
     put("emg500.csv", "time_s,m1,m2,m3,m4,m5,m6\n");
     {
         char path[400];
-        snprintf(path, sizeof path, "%s/emg500.csv", dir);
+        snprintf(path, sizeof path, "%s/emg500.csv", test_dir);
         FILE *fp = fopen(path, "a");
         for (int k = 0; k < 400; k++)
             fprintf(fp, "%g,%g,%g,%g,%g,%g,%g\n", k * 0.002, 1e-4 * sin(k), 1e-4 * cos(k), 1e-4,
@@ -165,25 +166,25 @@ static void bad_input(void **s)
         const char *message;
     } cases[8];
     int n = 0;
-    snprintf(cases[n].args, 800, "--target %s/short.csv --synergies %s/Wok.csv --coeffs %s/C.csv", dir, dir, dir);
+    snprintf(cases[n].args, 800, "--target %s/short.csv --synergies %s/Wok.csv --coeffs %s/C.csv", test_dir, test_dir, test_dir);
     cases[n++].message = "shorter than two control intervals";
-    snprintf(cases[n].args, 800, "--target %s/uneven.csv --synergies %s/Wok.csv --coeffs %s/C.csv", dir, dir, dir);
+    snprintf(cases[n].args, 800, "--target %s/uneven.csv --synergies %s/Wok.csv --coeffs %s/C.csv", test_dir, test_dir, test_dir);
     cases[n++].message = "uneven.csv:4:1 (time_s): sampling is not uniform";
-    snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/W.csv --coeffs %s/C.csv", twin, dir, dir);
+    snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/W.csv --coeffs %s/C.csv", twin, test_dir, test_dir);
     cases[n++].message = "rows must name the model muscles m1..m6";
-    snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/Wok.csv --coeffs %s/Cneg.csv", twin, dir, dir);
+    snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/Wok.csv --coeffs %s/Cneg.csv", twin, test_dir, test_dir);
     cases[n++].message = "Cneg.csv:3:2";
-    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg500.csv", twin, dir);
+    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg500.csv", twin, test_dir);
     cases[n++].message = "sampled at 500 Hz; raw EMG needs >= 1 kHz";
     snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --channels DeltA=m1", twin, twin);
     cases[n++].message = "--channels: no channel feeds muscle m2";
-    snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/Wok.csv --coeffs %s/C.csv --params %s/huge.json --kinematics %s/kinematics.csv", twin, dir, dir, dir, twin);
+    snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/Wok.csv --coeffs %s/C.csv --params %s/huge.json --kinematics %s/kinematics.csv", twin, test_dir, test_dir, test_dir, twin);
     cases[n++].message = "diverged";
     snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --mode sideways", twin, twin);
     cases[n++].message = "--mode: 'sideways' is not joint or per-dof";
     for (int i = 0; i < n; i++) {
         char args[8192], out[400];
-        snprintf(out, sizeof out, "%s/bad%d", dir, i);
+        snprintf(out, sizeof out, "%s/bad%d", test_dir, i);
         snprintf(args, sizeof args, "pipeline %s --out %s", cases[i].args, out);
         int st = run(args);
         if (st != 2 || !err_has(cases[i].message))
@@ -196,21 +197,12 @@ static void bad_input(void **s)
 
 static int setup(void **s)
 {
-    (void)s;
     msyn = getenv("MSYN") ? getenv("MSYN") : "build/msyn";
-    return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **s)
-{
-    (void)s;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return test_dir_setup(s);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(bad_input), cmocka_unit_test(demo_on_the_twin)};
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, setup, test_dir_teardown);
 }

@@ -10,10 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "test_dir.h"
 #include "arm_muscles.h"
 #include "twin.h"
 
-static char dir[] = "/tmp/msyn_twin_XXXXXX";
 
 static char *slurp(const char *path, long *len)
 {
@@ -37,11 +37,11 @@ static void bundled_data_regenerates(void **s)
     char err[512];
     msyn_twin_def d = msyn_default_twin_def();
     assert_int_equal(msyn_twin_make(&d, &tw, err, sizeof err), 0);
-    assert_int_equal(msyn_twin_write(&tw, dir, err, sizeof err), 0);
+    assert_int_equal(msyn_twin_write(&tw, test_dir, err, sizeof err), 0);
     const char *files[4] = {"emg.csv", "target.csv", "kinematics.csv", "truth.json"};
     for (int i = 0; i < 4; i++) {
         char a[300], b[300];
-        snprintf(a, sizeof a, "%s/%s", dir, files[i]);
+        snprintf(a, sizeof a, "%s/%s", test_dir, files[i]);
         snprintf(b, sizeof b, "models/data/twin/%s", files[i]);
         long la, lb;
         char *x = slurp(a, &la), *y = slurp(b, &lb);
@@ -139,24 +139,10 @@ static void refuses_bad_settings(void **s)
     msyn_twin_free(&tw);
 }
 
-static int setup(void **s)
-{
-    (void)s;
-    return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **s)
-{
-    (void)s;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(bundled_data_regenerates),
                                        cmocka_unit_test(truth_and_recordings),
                                        cmocka_unit_test(refuses_bad_settings)};
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_dir_setup, test_dir_teardown);
 }
