@@ -99,12 +99,7 @@ int msyn_scene_job_run(const msyn_scene_job_def *def, msyn_scene_job_result *res
     for (int i = 0; i < MSYN_BENCH_LINKS; i++)
         ob.arm[i] = msyn_scene_add_capsule(space, arm.body[i], msyn_bench_radius[i],
                                            msyn_bench_length[i]);
-    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
-    msyn_arm_muscle_defaults(defs, arm.joint);
-    msyn_model_def md = msyn_default_model_def();
-    md.muscles = defs;
-    md.n_muscles = MSYN_ARM_MUSCLES;
-    msyn_model *model = msyn_model_create(&md, err, n);
+    msyn_model *model = msyn_arm_model_create(arm.joint, err, n);
     msyn_state *st = model ? msyn_state_create(model) : NULL;
     msyn_contacts ct;
     memset(&ct, 0, sizeof ct);

@@ -54,12 +54,7 @@ int msyn_arm_throw_run(const msyn_arm_throw_def *def, msyn_arm_throw_result *res
     msyn_bench_arm arm;
     if (msyn_bench_arm_create(&arm))
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
-    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
-    msyn_arm_muscle_defaults(defs, arm.joint);
-    msyn_model_def md = msyn_default_model_def();
-    md.muscles = defs;
-    md.n_muscles = MSYN_ARM_MUSCLES;
-    msyn_model *model = msyn_model_create(&md, err, n);
+    msyn_model *model = msyn_arm_model_create(arm.joint, err, n);
     msyn_state *st = model ? msyn_state_create(model) : NULL;
     int rc = model ? 0 : MSYN_EINVAL;
     msyn_ball ball;

@@ -52,3 +52,13 @@ void msyn_arm_param_defaults(msyn_param_set *ps)
     for (int i = 0; i < MSYN_ARM_MUSCLES; i++)
         msyn_param_set_add(ps, &defs[i], msyn_arm_dof_names[msyn_arm_muscle_dof[i]]);
 }
+
+msyn_model *msyn_arm_model_create(const dJointID joints[MSYN_ARM_DOFS], char *err, size_t err_len)
+{
+    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
+    msyn_arm_muscle_defaults(defs, joints);
+    msyn_model_def md = msyn_default_model_def();
+    md.muscles = defs;
+    md.n_muscles = MSYN_ARM_MUSCLES;
+    return msyn_model_create(&md, err, err_len);
+}

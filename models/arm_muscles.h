@@ -22,6 +22,10 @@ extern const char *const msyn_arm_muscle_anatomy[MSYN_ARM_MUSCLES];
 void msyn_arm_muscle_defaults(msyn_muscle_def defs[MSYN_ARM_MUSCLES],
                               const dJointID joints[MSYN_ARM_DOFS]);
 
+/// A model of the six default muscles on these three flexion hinges (activation
+/// defaults, no synergies); NULL with a message in err.
+msyn_model *msyn_arm_model_create(const dJointID joints[MSYN_ARM_DOFS], char *err, size_t err_len);
+
 /// The default parameter set: m1..m6 on the joints named msyn_arm_dof_names,
 /// default activation time constants (what `--params` falls back to).
 void msyn_arm_param_defaults(msyn_param_set *ps);

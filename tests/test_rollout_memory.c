@@ -88,13 +88,8 @@ static void rollouts_do_not_grow_memory(void **s)
     (void)s;
     rig r;
     assert_int_equal(msyn_bench_arm_create(&r.arm), 0);
-    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
-    msyn_arm_muscle_defaults(defs, r.arm.joint);
-    msyn_model_def md = msyn_default_model_def();
-    md.muscles = defs;
-    md.n_muscles = MSYN_ARM_MUSCLES;
     char err[256];
-    r.model = msyn_model_create(&md, err, sizeof err);
+    r.model = msyn_arm_model_create(r.arm.joint, err, sizeof err);
     assert_non_null(r.model);
     r.state = msyn_state_create(r.model);
     assert_non_null(r.state);

@@ -44,13 +44,8 @@ static void restore_reruns_bitwise(void **s)
     (void)s;
     msyn_bench_arm arm;
     assert_int_equal(msyn_bench_arm_create(&arm), 0);
-    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
-    msyn_arm_muscle_defaults(defs, arm.joint);
-    msyn_model_def md = msyn_default_model_def();
-    md.muscles = defs;
-    md.n_muscles = 6;
     char err[200];
-    msyn_model *m = msyn_model_create(&md, err, sizeof err);
+    msyn_model *m = msyn_arm_model_create(arm.joint, err, sizeof err);
     assert_non_null(m);
     msyn_state *st = msyn_state_create(m);
     double *a = malloc(sizeof(double) * STEPS * PER_STEP), *b = malloc(sizeof(double) * STEPS * PER_STEP);

@@ -72,13 +72,8 @@ void bench_muscle(void)
             r.u[s][i] = 0.5 + 0.5 * sin(0.01 * s + i);
     if (msyn_bench_arm_create(&r.arm))
         return;
-    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
-    msyn_arm_muscle_defaults(defs, r.arm.joint);
-    msyn_model_def md = msyn_default_model_def();
-    md.muscles = defs;
-    md.n_muscles = MSYN_ARM_MUSCLES;
     char err[200];
-    r.model = msyn_model_create(&md, err, sizeof err);
+    r.model = msyn_arm_model_create(r.arm.joint, err, sizeof err);
     r.state = r.model ? msyn_state_create(r.model) : NULL;
     if (!r.state) {
         fprintf(stderr, "bench_muscle: %s\n", err);
