@@ -20,50 +20,175 @@ typedef struct interval {
     const msyn_adapt_options *opt;
     const double *c_init, *c_prev;
     int k;          // the interval being chosen
+    double *r;      // residuals, and for Levenberg-Marquardt a trial and the Jacobian
     double period;
     int evals;
 } interval;
 
-// Flexion error at the end of interval k (angles q, rates from the hinges).
-static double tracking_error(const interval *iv, int k, const double *q)
+// Residuals of the flexion error at the end of interval k (angles q, rates
+// from the hinges) of the DOF whose horizon reaches that far; returns how many.
+// The cost adds their squares (squared mode) or absolute values.
+static int tracking_residuals(const interval *iv, int k, const double *q, double *r)
 {
     const msyn_throw_def *d = &iv->sim->def;
     const double *goal = d->target + 3 * (k + 1);
-    int k0 = k, k2 = k + 2 < d->n_target ? k + 2 : k + 1;
-    double j = 0.0;
+    int k0 = k, k2 = k + 2 < d->n_target ? k + 2 : k + 1, m = 0;
     for (int i = 0; i < 3; i++) {
-        if (!iv->sim->muscle_driven[i])
+        int h = iv->opt->dof_horizon[i];
+        if (!iv->sim->muscle_driven[i] || (h > 0 && k - iv->k >= h))
             continue;
-        double e = q[i] - goal[i], er = 0.0;
+        r[m++] = q[i] - goal[i];
         if (iv->opt->w_rate > 0.0) { // the target's rate at the interval's end (central)
             double qd_goal = (d->target[3 * k2 + i] - d->target[3 * k0 + i]) / ((k2 - k0) * iv->period);
             double qd = dJointGetHingeAngleRate(d->skeleton->dof_joint[d->flexion_dof[i]]);
-            er = iv->opt->w_rate * iv->period * (qd - qd_goal);
+            r[m++] = iv->opt->w_rate * iv->period * (qd - qd_goal);
         }
-        j += iv->opt->squared ? e * e + er * er : fabs(e) + fabs(er);
     }
-    return j;
+    return m;
+}
+
+// Every residual of choosing c for interval iv->k: the tracking errors over the
+// horizon (from the saved snapshot), then the penalties' square roots. Returns
+// how many (r has room for residual_capacity), or -1 if the simulation diverged.
+static int residuals(interval *iv, const double *c, double *r)
+{
+    const msyn_adapt_options *o = iv->opt;
+    int N = iv->model->n_synergies, m = 0;
+    msyn_throw_sim_restore(iv->sim, iv->state);
+    iv->evals++;
+    double q[3];
+    int last = iv->sim->def.n_target - 2, h_end = iv->k + (o->horizon > 1 ? o->horizon : 1) - 1;
+    for (int k = iv->k; k <= h_end && k <= last; k++) {
+        if (msyn_throw_sim_interval(iv->sim, iv->model, iv->state, c, o->input, q))
+            return -1;
+        m += tracking_residuals(iv, k, q, r + m);
+    }
+    double si = sqrt(o->w_init), se = sqrt(o->w_effort), ss = sqrt(o->w_smooth);
+    for (int i = 0; i < N; i++) {
+        r[m++] = si * (c[i] - iv->c_init[i]);
+        r[m++] = se * c[i];
+        r[m++] = ss * (c[i] - iv->c_prev[i]);
+    }
+    for (int i = 0; i < m; i++)
+        if (!isfinite(r[i]))
+            return -1;
+    return m;
+}
+
+static int residual_capacity(const msyn_adapt_options *o, int N)
+{
+    return 6 * (o->horizon > 1 ? o->horizon : 1) + 3 * N;
 }
 
 static double cost(unsigned n, const double *c, double *grad, void *data)
 {
+    (void)n;
     (void)grad;
     interval *iv = data;
-    const msyn_adapt_options *o = iv->opt;
-    msyn_throw_sim_restore(iv->sim, iv->state);
-    double q[3], j = 0.0;
-    iv->evals++;
-    int last = iv->sim->def.n_target - 2, h_end = iv->k + (o->horizon > 1 ? o->horizon : 1) - 1;
-    for (int k = iv->k; k <= h_end && k <= last; k++) {
-        if (msyn_throw_sim_interval(iv->sim, iv->model, iv->state, c, o->input, q))
-            return 1e6;
-        j += tracking_error(iv, k, q);
+    int m = residuals(iv, c, iv->r);
+    if (m < 0)
+        return 1e6; // diverged: far worse than any finite interval
+    int n_track = m - 3 * iv->model->n_synergies;
+    double j = 0.0;
+    for (int i = 0; i < m; i++) // the penalties are always squares
+        j += iv->opt->squared || i >= n_track ? iv->r[i] * iv->r[i] : fabs(iv->r[i]);
+    return j;
+}
+
+// Minimise 0.5 x'Hx - b'x over the box lo <= x <= hi by exact coordinate
+// descent (H n x n symmetric positive definite); x holds the start.
+static void box_qp(const double *H, const double *b, const double *lo, const double *hi, int n,
+                   double *x)
+{
+    for (int sweep = 0; sweep < 200; sweep++) {
+        double moved = 0.0;
+        for (int i = 0; i < n; i++) {
+            double g = -b[i];
+            for (int j = 0; j < n; j++)
+                g += H[i * n + j] * x[j];
+            double v = fmin(hi[i], fmax(lo[i], x[i] - g / H[i * n + i]));
+            moved = fmax(moved, fabs(v - x[i]));
+            x[i] = v;
+        }
+        if (moved < 1e-12)
+            break;
     }
-    for (unsigned i = 0; i < n; i++) {
-        double dc = c[i] - iv->c_init[i], ds = c[i] - iv->c_prev[i];
-        j += o->w_init * dc * dc + o->w_effort * c[i] * c[i] + o->w_smooth * ds * ds;
+}
+
+// Levenberg-Marquardt on the squared residuals with c kept in [0, 1]^N: the
+// Jacobian by forward differences (N rollouts of the horizon), each step a
+// damped box-constrained least-squares problem. Converges in a few Jacobians
+// where BOBYQA needs 2N + 1 points before its first model step. Returns the cost.
+static double levenberg_marquardt(interval *iv, double *c, int max_evals, double xtol)
+{
+    int N = iv->model->n_synergies, cap = residual_capacity(iv->opt, N);
+    double *r = iv->r, *r_try = r + cap, *J = r_try + cap; // J: cap x N, column-major
+    double H[32 * 32], b[32], lo[32], hi[32], d[32], c_try[32];
+    int m = residuals(iv, c, r);
+    if (m < 0)
+        return 1e6;
+    double f = 0.0, mu = -1.0;
+    for (int i = 0; i < m; i++)
+        f += r[i] * r[i];
+    int evals0 = iv->evals, fresh_jacobian = 0;
+    while (iv->evals - evals0 + N + 1 <= max_evals) {
+        if (!fresh_jacobian) {
+            for (int j = 0; j < N; j++) {
+                double h = c[j] + 1e-3 <= 1.0 ? 1e-3 : -1e-3; // stay inside the box
+                memcpy(c_try, c, sizeof(double) * (size_t)N);
+                c_try[j] += h;
+                if (residuals(iv, c_try, r_try) != m)
+                    return f; // diverged beside c: keep c
+                for (int i = 0; i < m; i++)
+                    J[j * cap + i] = (r_try[i] - r[i]) / h;
+            }
+            fresh_jacobian = 1;
+        }
+        double dmax = 0.0;
+        for (int a = 0; a < N; a++) {
+            b[a] = 0.0;
+            for (int i = 0; i < m; i++)
+                b[a] -= J[a * cap + i] * r[i];
+            for (int e = 0; e <= a; e++) {
+                double s = 0.0;
+                for (int i = 0; i < m; i++)
+                    s += J[a * cap + i] * J[e * cap + i];
+                H[a * N + e] = H[e * N + a] = s;
+            }
+            dmax = fmax(dmax, H[a * N + a]);
+        }
+        if (mu < 0.0)
+            mu = 1e-3 * dmax + 1e-12;
+        for (int a = 0; a < N; a++) {
+            H[a * N + a] += mu;
+            lo[a] = -c[a], hi[a] = 1.0 - c[a], d[a] = 0.0;
+        }
+        box_qp(H, b, lo, hi, N, d);
+        double step = 0.0;
+        for (int a = 0; a < N; a++) {
+            c_try[a] = fmin(1.0, fmax(0.0, c[a] + d[a]));
+            step = fmax(step, fabs(d[a]));
+        }
+        if (step < xtol)
+            break;
+        int m_try = residuals(iv, c_try, r_try);
+        double f_try = 0.0;
+        for (int i = 0; i < m_try; i++)
+            f_try += r_try[i] * r_try[i];
+        if (m_try == m && f_try < f) { // accept, trust the model more
+            memcpy(c, c_try, sizeof(double) * (size_t)N);
+            memcpy(r, r_try, sizeof(double) * (size_t)m);
+            int small = f - f_try < 1e-6 * f;
+            f = f_try;
+            mu /= 3.0;
+            fresh_jacobian = 0;
+            if (small)
+                break;
+        } else { // reject, shorter step on the same Jacobian
+            mu *= 4.0;
+        }
     }
-    return isfinite(j) ? j : 1e6;
+    return f;
 }
 
 int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
@@ -75,14 +200,21 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
     int N = model->n_synergies, T = d->n_target;
     if (N < 1 || N > 32)
         return msyn_fail(err, n, MSYN_EINVAL, "adapt: %d synergies (1..32)", N);
+    if (opt->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT && !opt->squared)
+        return msyn_fail(err, n, MSYN_EINVAL, "adapt: Levenberg-Marquardt needs squared errors");
     double lo[32], hi[32], x[32];
     for (int i = 0; i < N; i++)
         lo[i] = 0.0, hi[i] = 1.0;
-    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
-    if (!o)
-        return msyn_fail(err, n, MSYN_ENOMEM, "adapt: cannot create the optimizer");
+    int cap = residual_capacity(opt, N);
     interval iv = {.sim = sim, .model = model, .state = state, .opt = opt,
-                   .period = d->target_time[1] - d->target_time[0]};
+                   .period = d->target_time[1] - d->target_time[0],
+                   .r = malloc(sizeof(double) * (size_t)cap * (size_t)(N + 2))};
+    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+    if (!o || !iv.r) {
+        nlopt_destroy(o);
+        free(iv.r);
+        return msyn_fail(err, n, MSYN_ENOMEM, "adapt: out of memory");
+    }
     nlopt_set_lower_bounds(o, lo);
     nlopt_set_upper_bounds(o, hi);
     nlopt_set_min_objective(o, cost, &iv);
@@ -96,12 +228,19 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         iv.c_init = ci;
         iv.c_prev = k ? C_out + (size_t)(k - 1) * (size_t)N : ci;
         iv.k = k;
-        // start from the previous interval's answer (or C_init), kept inside the box
+        // start from the earlier answer for this interval, or the previous interval's
+        // (C_init for the first), kept inside the box
+        const double *start = opt->warm_start ? C_out + (size_t)k * (size_t)N
+                              : k ? C_out + (size_t)(k - 1) * (size_t)N : ci;
         for (int i = 0; i < N; i++)
-            x[i] = fmin(1.0, fmax(0.0, k ? C_out[(size_t)(k - 1) * (size_t)N + (size_t)i] : ci[i]));
+            x[i] = fmin(1.0, fmax(0.0, start[i]));
         msyn_throw_sim_save(sim, state);
         double f;
-        nlopt_result r = nlopt_optimize(o, x, &f);
+        nlopt_result r = NLOPT_SUCCESS;
+        if (opt->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT)
+            f = levenberg_marquardt(&iv, x, opt->max_evals, opt->xtol_abs);
+        else
+            r = nlopt_optimize(o, x, &f);
         if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) {
             rc = msyn_fail(err, n, MSYN_EOPTIM, "adapt: NLopt failed (%d) at interval %d", (int)r, k);
             break;
@@ -118,6 +257,7 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
             opt->progress(opt->progress_ctx, k, T - 1, f);
     }
     nlopt_destroy(o);
+    free(iv.r);
     res->evals = iv.evals;
     if (rc)
         return rc;

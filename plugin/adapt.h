@@ -17,17 +17,26 @@
 
 #include "throw_sim.h"
 
+/// How each interval's c is searched.
+typedef enum msyn_adapt_solver {
+    MSYN_SOLVER_BOBYQA = 0,             ///< NLopt's BOBYQA (derivative-free, any cost)
+    MSYN_SOLVER_LEVENBERG_MARQUARDT = 1 ///< box-constrained LM on the residuals (squared costs)
+} msyn_adapt_solver;
+
 /// Weights, budget and input mode.
 typedef struct msyn_adapt_options {
     msyn_input_mode input; ///< activation (the paper) or excitation (dynamics in the loop)
+    msyn_adapt_solver solver;
     double w_rate;         ///< weight of the rate error (in control periods)
     double w_init;         ///< weight of ||c - c_init||^2 (rad per unit^2)
     double w_effort;       ///< weight of ||c||^2
     double w_smooth;       ///< weight of ||c - c_previous||^2 (the previous interval's choice)
     int horizon;           ///< intervals looked ahead (1: the paper's one-step form)
+    int dof_horizon[3];    ///< per DOF, the intervals its error counts over (0: all of horizon)
     int squared;           ///< sum squared errors (in rad^2 / rad) instead of absolute ones
     int max_evals;         ///< per interval
     double xtol_abs;       ///< stop when c moves by less
+    int warm_start;        ///< C_out holds an earlier answer: start each interval's search there
     int filter;            ///< apply eqs. 14-17 afterwards (the paper)
     double tau_ne, tau_act; ///< filter time constants (s)
     /// Called after each interval with its index, count and the interval's cost.
