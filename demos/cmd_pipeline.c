@@ -12,8 +12,8 @@ static void help(FILE *fp)
             "usage: msyn pipeline --target T.csv (--emg E.csv [--channels CH=m1,...] |\n"
             "                     --synergies W.csv --coeffs C.csv) [--kinematics K.csv | --bvh F.bvh]\n"
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
-            "                     [--params P.json] [--synergy-count N] [--hold-arm] --out DIR\n"
-            "                     [--report FILE.json]\n\n"
+            "                     [--params P.json] [--synergy-count N] [--hold-arm] [--dt S]\n"
+            "                     --out DIR [--report FILE.json]\n\n"
             "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
             "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
             "per-interval C(t) adaptation (eq. 13); r2 and RMSE per DOF at each stage.\n"
@@ -34,10 +34,13 @@ static void help(FILE *fp)
             "  --from S, --to S    window of the target (s)\n"
             "  --mode joint        calibrate the three DOF together (default); per-dof: one at a\n"
             "                      time, the others following the target (the paper)\n"
-            "  --adapt penalised   activation dynamics in the loop, penalties on ||c - c_init|| and\n"
-            "                      effort (default); dynamics: without penalties; paper: activations,\n"
-            "                      no penalties, then the discrete activation filter (eqs. 14-17)\n"
+            "  --adapt penalised   activation dynamics in the loop, squared errors over 120 ms ahead\n"
+            "                      (60 ms for the wrist), penalties on ||c - c_init|| and effort,\n"
+            "                      Levenberg-Marquardt per interval (default); dynamics: without\n"
+            "                      penalties; paper: activations, absolute errors one interval\n"
+            "                      ahead, BOBYQA, then the discrete activation filter (eqs. 14-17)\n"
             "  --params P.json     initial muscle parameters (default: the six defaults)\n"
+            "  --dt S              simulation step (default 0.002 s; must divide the target's period)\n"
             "  --out DIR           report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv,\n"
             "                      params_calibrated.json, angles_<stage>.png, coefficients.png,\n"
             "                      synergies.png\n"
@@ -47,7 +50,7 @@ static void help(FILE *fp)
 int msyn_cmd_pipeline(int argc, char **argv)
 {
     msyn_job job = msyn_default_job("pipeline");
-    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD };
+    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT };
     static const struct option opts[] = {
         {"target", required_argument, 0, 't'},     {"emg", required_argument, 0, 'e'},
         {"channels", required_argument, 0, O_CHANNELS}, {"synergies", required_argument, 0, 'w'},
@@ -57,6 +60,7 @@ int msyn_cmd_pipeline(int argc, char **argv)
         {"adapt", required_argument, 0, O_ADAPT},  {"params", required_argument, 0, 'p'},
         {"synergy-count", required_argument, 0, O_COUNT}, {"out", required_argument, 0, 'o'},
         {"report", required_argument, 0, 'r'},     {"hold-arm", no_argument, 0, O_HOLD},
+        {"dt", required_argument, 0, O_DT},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
@@ -81,6 +85,14 @@ int msyn_cmd_pipeline(int argc, char **argv)
         case 'T':
             if (msyn_cli_double("pipeline", "to", optarg, &job.to))
                 return MSYN_EXIT_BAD_INPUT;
+            break;
+        case O_DT:
+            if (msyn_cli_double("pipeline", "dt", optarg, &job.dt))
+                return MSYN_EXIT_BAD_INPUT;
+            if (!(job.dt > 0.0 && job.dt <= 0.01)) {
+                fprintf(stderr, "msyn pipeline: --dt: %g s is not in (0, 0.01]\n", job.dt);
+                return MSYN_EXIT_BAD_INPUT;
+            }
             break;
         case O_COUNT:
             if (msyn_cli_int("pipeline", "synergy-count", optarg, 1, 32, &v))

@@ -21,12 +21,11 @@
 #include <unistd.h>
 
 enum { MUSCLES = MSYN_ARM_MUSCLES };
-static const double sim_dt = 0.001;
 
 msyn_job msyn_default_job(const char *cmd)
 {
     msyn_job j = {.cmd = cmd, .to = -1.0, .options = msyn_default_pipeline_options(),
-                  .adapt_name = "penalised", .n_synergies = 5};
+                  .adapt_name = "penalised", .n_synergies = 5, .dt = 0.002};
     return j;
 }
 
@@ -114,10 +113,10 @@ static int load_target(const msyn_job *job, inputs *in)
             return bad(job, err);
         }
     }
-    double period_ms = dt * 1e3;
-    if (fabs(period_ms - lround(period_ms)) > 1e-6 * period_ms) {
-        snprintf(err, sizeof err, "%s: the sampling period %g s is not a whole number of ms",
-                 job->target, dt);
+    double steps = dt / job->dt;
+    if (steps < 0.5 || fabs(steps - lround(steps)) > 1e-6 * steps) {
+        snprintf(err, sizeof err, "%s: the sampling period %g s is not a whole number of "
+                 "simulation steps (--dt %g s)", job->target, dt, job->dt);
         msyn_table_free(&t);
         return bad(job, err);
     }
@@ -557,6 +556,13 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     const msyn_adapt_options *ao = &job->options.adapt;
     json_object_object_add(a, "mode", json_object_new_string(job->options.adapt_off ? "off" : job->adapt_name));
     json_object_object_add(a, "input", json_object_new_string(ao->input == MSYN_INPUT_EXCITATION ? "excitation" : "activation"));
+    json_object_object_add(a, "solver", json_object_new_string(
+        ao->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT ? "Levenberg-Marquardt" : "NLopt LN_BOBYQA"));
+    json_object *hz = json_object_new_array();
+    for (int j = 0; j < 3; j++) // intervals each DOF's error counts over
+        json_object_array_add(hz, json_object_new_int(ao->dof_horizon[j] > 0 ? ao->dof_horizon[j]
+                                                                              : ao->horizon));
+    json_object_object_add(a, "horizon_intervals", hz);
     json_object_object_add(a, "filter", json_object_new_boolean(ao->filter));
     json_object_object_add(a, "w_rate", json_object_new_double(ao->w_rate));
     json_object_object_add(a, "w_init", json_object_new_double(ao->w_init));
@@ -627,7 +633,7 @@ int msyn_job_run(const msyn_job *job)
     }
     if (!status && (job->kinematics || job->bvh))
         status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in.sk, in.t_offset,
-                                      in.t[in.n_target - 1], sim_dt, job->hold_arm, &in.kin);
+                                      in.t[in.n_target - 1], job->dt, job->hold_arm, &in.kin);
     if (!status)
         status = job->emg ? load_emg(job, &in) : load_synergies(job, &in);
     if (!status && msyn_cli_mkdir(job->cmd, job->out))
@@ -640,7 +646,7 @@ int msyn_job_run(const msyn_job *job)
                                .kinematics = in.kin.n ? &in.kin.q : NULL,
                                .kinematics_rate = in.kin.n ? &in.kin.qd : NULL, .target_time = in.t,
                                .target = in.q, .n_target = in.n_target, .params = &in.params,
-                               .W = in.W, .n_synergies = in.N, .C_init = in.C_init, .dt = sim_dt};
+                               .W = in.W, .n_synergies = in.N, .C_init = in.C_init, .dt = job->dt};
     memcpy(pin.flexion_dof, in.flex, sizeof in.flex);
     msyn_pipeline_options opt = job->options;
     if (isatty(2)) {

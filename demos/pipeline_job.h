@@ -22,6 +22,7 @@ typedef struct msyn_job {
     double from, to;         ///< window of the target (s); to < 0: to the end
     int n_synergies;         ///< 0: chosen by VAF 0.90
     int hold_arm;            ///< hold the right arm's non-flexion DOF at their first value
+    double dt;               ///< simulation step (s), dividing the target's period
     int quiet;               ///< print nothing on success (benchmarks)
     msyn_pipeline_options options;
     const char *adapt_name;  ///< how adaptation was configured, for the report

@@ -17,17 +17,24 @@ msyn_pipeline_options msyn_default_pipeline_options(void)
 {
     msyn_pipeline_options o = {.calibrate = msyn_default_calibrate_options(),
                                .adapt = msyn_default_adapt_options()};
-    // Tuned on the bundled twin (seed 1) and checked on others: squared errors
-    // over an 80 ms horizon track to r2 > 0.99; w_init keeps C near the extracted
-    // synergies (correlation > 0.8); xtol 1e-3 halves the cost at equal quality.
+    // Tuned on the bundled twin (seed 1) and checked on others (README): squared
+    // errors over a 120 ms horizon for the shoulder and elbow, 60 ms for the
+    // fast wrist (a longer one makes c held constant a poor forecast of it);
+    // w_init keeps C near the extracted synergies (correlation > 0.8);
+    // Levenberg-Marquardt needs ~15 rollouts per interval where BOBYQA took ~50.
     o.adapt.input = MSYN_INPUT_EXCITATION;
+    o.adapt.solver = MSYN_SOLVER_LEVENBERG_MARQUARDT;
     o.adapt.filter = 0;
     o.adapt.squared = 1;
-    o.adapt.horizon = 8;
+    o.adapt.horizon = 12;
+    o.adapt.dof_horizon[2] = 6;
     o.adapt.w_rate = 0.5;
     o.adapt.w_init = 0.02;
     o.adapt.w_effort = 0.0002;
-    o.adapt.xtol_abs = 1e-3;
+    o.adapt.xtol_abs = 1e-2;
+    // adaptation absorbs what calibration leaves: 300 whole-throw rollouts after
+    // the inverse-dynamics fit reach r2 >= 0.95 at a fifth of the 1500 default
+    o.calibrate.max_evals = 300;
     return o;
 }
 
@@ -54,6 +61,11 @@ static int muscle_dofs(const msyn_pipeline_input *in, int *dof, char *err, size_
                              in->params->names[i], in->params->joints[i]);
     }
     return 0;
+}
+
+static void store_params(msyn_muscle_def *d, const msyn_mt_params *p)
+{
+    d->f0 = p->f0, d->l_rest = p->l_rest, d->moment_arm = p->moment_arm, d->q_rest = p->q_rest;
 }
 
 int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options *opt,
@@ -113,11 +125,6 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         t0 = now();
         if (!opt->calibrate_off)
             rc = msyn_calibrate(&sim, model, st, in->C_init, dof, &co, &res->calib, err, n);
-        for (int i = 0; !rc && i < M; i++) { // the calibrated numbers, back into the file form
-            msyn_muscle_def *d = &res->calibrated.muscles[i];
-            d->f0 = model->params[i].f0, d->l_rest = model->params[i].l_rest;
-            d->moment_arm = model->params[i].moment_arm, d->q_rest = model->params[i].q_rest;
-        }
         if (!rc && msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[1].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "calibrated replay diverged");
         if (!rc)
@@ -130,6 +137,8 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         if (!opt->adapt_off)
             rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &opt->adapt, &res->adapt,
                             err, n);
+        for (int i = 0; !rc && i < M; i++) // the parameters C_adapted is for, in file form
+            store_params(&res->calibrated.muscles[i], &model->params[i]);
         if (!rc && msyn_throw_sim_run(&sim, model, st, res->C_adapted, mode, res->stage[2].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapted replay diverged");
         if (!rc) {
