@@ -13,7 +13,7 @@
 
 PKGS     := libode-dev libnlopt-dev libccd-dev libcmocka-dev pkg-config \
             libopenblas-dev liblapacke-dev libjson-c-dev libcairo2-dev \
-            libplplot-dev plplot-driver-cairo
+            libplplot-dev plplot-driver-cairo libgif-dev
 PC_LIBS  := ode nlopt ccd cmocka lapacke openblas json-c cairo plplot
 
 PREFIX   ?= /usr/local
@@ -82,7 +82,7 @@ $(BUILD)/flags.mk: Makefile
 	@$(call need_pkgs,$(PKGS))
 	@mkdir -p $(BUILD)
 	@echo "PKG_CFLAGS := $$(pkg-config --cflags $(PC_LIBS))" > $@.tmp
-	@echo "PKG_LIBS := $$(pkg-config --libs $(PC_LIBS)) -lm" >> $@.tmp
+	@echo "PKG_LIBS := $$(pkg-config --libs $(PC_LIBS)) -lgif -lm" >> $@.tmp
 	@mv $@.tmp $@
 
 deps: $(BUILD)/flags.mk

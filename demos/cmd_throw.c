@@ -37,7 +37,8 @@ static void help(FILE *fp)
             "  --friction MU        ball friction, >= 0 (default 0.6)\n"
             "  --report FILE.json   the ball report (default DIR/report.json)\n"
             "  --frames             pictures (cairo, side view) of the first target's throw (or the\n"
-            "                       recorded one): DIR/frames/frame_NNN.png every 20 ms, DIR/strip.png\n"
+            "                       recorded one): DIR/frames/frame_NNN.png every 20 ms, DIR/strip.png,\n"
+            "                       DIR/throw.gif (the frames animated, looping)\n"
             "Writes DIR/report.json, DIR/C_recorded.csv, and per target DIR/C_adapted_<D>m.csv,\n"
             "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
 }
@@ -301,7 +302,7 @@ int msyn_cmd_throw(int argc, char **argv)
                 : msyn_skel_throw_eval(&s, NULL, release, 0.0, &again);
         memset(s.shift, 0, sizeof s.shift);
         s.on_sample = NULL;
-        char title[128], fdir[4096];
+        char title[128], fdir[4096], gpath[4096];
         if (nt)
             snprintf(title, sizeof title, "throw to a %.1f m target (landed %.2f m)", D[0],
                      again.report.landing_distance_m);
@@ -314,7 +315,8 @@ int msyn_cmd_throw(int argc, char **argv)
             rc = MSYN_EIO, snprintf(err, sizeof err, "cannot create the frames directory");
         else
             rc = msyn_frames_write(&fr, fdir, 2, msyn_cli_path(path, sizeof path, out, "strip.png"),
-                                   title, err, sizeof err);
+                                   msyn_cli_path(gpath, sizeof gpath, out, "throw.gif"), title, err,
+                                   sizeof err);
     }
     msyn_skel_throw_free(&s);
     if (rc) {

@@ -1,6 +1,7 @@
 // Pictures of a throw (cairo, side view): one PNG per captured sample with the
 // skeleton, the ball, its path so far and the target mat, and a strip that
-// overlays a few poses with the whole ball path.
+// overlays a few poses with the whole ball path; the same frames as a looping
+// animated GIF (giflib).
 #ifndef MSYN_THROW_FRAMES_H
 #define MSYN_THROW_FRAMES_H
 
@@ -23,8 +24,9 @@ typedef struct msyn_frames {
 
 /// on_sample hook for msyn_skel_throw: records the pose and ball from t_from on.
 void msyn_frames_capture(void *ctx, const msyn_skel_throw *s, double t);
-/// Write DIR/frame_NNN.png (every `every`th sample) and strip_path; 0 or MSYN_EIO.
+/// Write DIR/frame_NNN.png (every `every`th sample), strip_path and gif_path (the
+/// same frames, at their real pace, looping); a NULL path is skipped. 0 or MSYN_EIO.
 int msyn_frames_write(const msyn_frames *f, const char *dir, int every, const char *strip_path,
-                      const char *title, char *err, size_t err_len);
+                      const char *gif_path, const char *title, char *err, size_t err_len);
 
 #endif

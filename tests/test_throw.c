@@ -6,6 +6,8 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <dirent.h>
+#include <gif_lib.h>
 #include <json.h>
 #include <math.h>
 #include <stdio.h>
@@ -16,6 +18,7 @@
 #include <unistd.h>
 
 #include "skel_throw.h"
+#include "throw_frames.h"
 
 static char dir[] = "/tmp/msyn_throw_XXXXXX";
 static const char *msyn;
@@ -34,6 +37,41 @@ static int exists(const char *name)
     struct stat sb;
     snprintf(p, sizeof p, "%s/%s", dir, name);
     return stat(p, &sb) == 0;
+}
+
+// Entries of DIR/sub whose name contains part.
+static int count_names(const char *sub, const char *part)
+{
+    char p[512];
+    snprintf(p, sizeof p, "%s/%s", dir, sub);
+    DIR *d = opendir(p);
+    int n = 0;
+    for (struct dirent *e; d && (e = readdir(d));)
+        n += strstr(e->d_name, part) != NULL;
+    if (d)
+        closedir(d);
+    return n;
+}
+
+// Frames of the GIF at path (giflib), -1 if it is not a readable GIF89a; delay_cs[i] per frame.
+static int gif_frames(const char *path, int *delay_cs, int max)
+{
+    char sig[6] = {0};
+    FILE *fp = fopen(path, "rb");
+    int e, n = -1, ok = fp && fread(sig, 1, 6, fp) == 6 && !memcmp(sig, "GIF89a", 6);
+    if (fp)
+        fclose(fp);
+    GifFileType *g = ok ? DGifOpenFileName(path, &e) : NULL;
+    if (g && DGifSlurp(g) == GIF_OK)
+        n = g->ImageCount;
+    for (int i = 0; i < n && i < max; i++) {
+        GraphicsControlBlock gcb = {.DelayTime = -1};
+        DGifSavedExtensionToGCB(g, i, &gcb);
+        delay_cs[i] = gcb.DelayTime;
+    }
+    if (g)
+        DGifCloseFile(g, &e);
+    return n;
 }
 
 static void recorded_throw_releases_once(void **s)
@@ -81,6 +119,37 @@ static void adapted_throw_hits_2m(void **s)
     assert_true(exists("t2/C_adapted_2m.csv") && exists("t2/C_recorded.csv") &&
                 exists("t2/ball_path_2m.csv") && exists("t2/throws.png") &&
                 exists("t2/strip.png") && exists("t2/frames/frame_000.png"));
+    // the same frames as an animated GIF, and no temporary left behind
+    int delay[1], n_png = count_names("t2/frames", ".png");
+    snprintf(p, sizeof p, "%s/t2/throw.gif", dir);
+    print_message("throw.gif: %d frames, %d PNG frames\n", gif_frames(p, delay, 1), n_png);
+    assert_true(n_png > 1);
+    assert_int_equal(gif_frames(p, delay, 1), n_png);
+    assert_int_equal(count_names("t2", ".tmp") + count_names("t2/frames", ".tmp"), 0);
+}
+
+// The GIF alone: one frame per sample shown for the time to the next one; an
+// unwritable path is MSYN_EIO naming the file, and leaves nothing.
+static void frames_gif(void **s)
+{
+    (void)s;
+    static msyn_frames f;
+    const double t[3] = {0.5, 0.51, 0.53};
+    f.n = 3, f.target_u = 2, f.target_radius = 0.3;
+    for (int k = 0; k < 3; k++)
+        f.time[k] = t[k], f.ball[k][0] = f.ball[k][1] = NAN;
+    char p[512], err[4200];
+    int delay[3];
+    snprintf(p, sizeof p, "%s/only.gif", dir);
+    assert_int_equal(msyn_frames_write(&f, NULL, 1, NULL, p, "t", err, sizeof err), 0);
+    assert_int_equal(gif_frames(p, delay, 3), 3);
+    assert_int_equal(delay[0], 1);
+    assert_int_equal(delay[1], 2);
+    assert_int_equal(delay[2], 2);
+    snprintf(p, sizeof p, "%s/none/x.gif", dir);
+    assert_int_equal(msyn_frames_write(&f, NULL, 1, NULL, p, "t", err, sizeof err), MSYN_EIO);
+    assert_non_null(strstr(err, p));
+    assert_false(exists("none"));
 }
 
 static void bad_input(void **s)
@@ -123,6 +192,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(recorded_throw_releases_once),
         cmocka_unit_test(adapted_throw_hits_2m),
+        cmocka_unit_test(frames_gif),
         cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
