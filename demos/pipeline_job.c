@@ -6,6 +6,7 @@
 #include "json_file.h"
 #include "kinematics_input.h"
 #include "plot.h"
+#include "flexion_csv.h"
 #include "skeleton_table.h"
 #include "synergy_extract.h"
 #include "synergy_set.h"
@@ -87,63 +88,20 @@ static int bad(const msyn_job *job, const char *msg)
 static int load_target(const msyn_job *job, inputs *in)
 {
     char err[512];
-    msyn_table t;
-    if (msyn_table_read(job->target, 0, &t, err, sizeof err) ||
-        msyn_table_check_time(&t, job->target, 2, err, sizeof err)) {
-        msyn_table_free(&t);
+    msyn_flexion f;
+    if (msyn_flexion_read(job->target, job->from, job->to, &f, err, sizeof err))
         return bad(job, err);
-    }
-    static const char *const cols[3] = {"shoulder_flexion_deg", "elbow_flexion_deg",
-                                        "wrist_flexion_deg"};
-    int c[3];
-    for (int j = 0; j < 3; j++)
-        if ((c[j] = msyn_table_column(&t, cols[j])) < 0) {
-            snprintf(err, sizeof err, "%s:1: no column '%s'", job->target, cols[j]);
-            msyn_table_free(&t);
-            return bad(job, err);
-        }
-    double dt = t.data[t.n_cols] - t.data[0];
-    for (int r = 1; r < t.n_rows; r++) {
-        double step = t.data[(size_t)r * (size_t)t.n_cols] - t.data[(size_t)(r - 1) * (size_t)t.n_cols];
-        if (fabs(step - dt) > 1e-6 * dt + 1e-9) {
-            snprintf(err, sizeof err,
-                     "%s:%d:1 (time_s): sampling is not uniform (step %g s, the first is %g s)",
-                     job->target, msyn_table_line(&t, r), step, dt);
-            msyn_table_free(&t);
-            return bad(job, err);
-        }
-    }
-    double steps = dt / job->dt;
+    double steps = f.period / job->dt;
     if (steps < 0.5 || fabs(steps - lround(steps)) > 1e-6 * steps) {
         snprintf(err, sizeof err, "%s: the sampling period %g s is not a whole number of "
-                 "simulation steps (--dt %g s)", job->target, dt, job->dt);
-        msyn_table_free(&t);
+                 "simulation steps (--dt %g s)", job->target, f.period, job->dt);
+        msyn_flexion_free(&f);
         return bad(job, err);
     }
-    int r0 = 0, r1 = t.n_rows;
-    while (r0 < t.n_rows && t.data[(size_t)r0 * (size_t)t.n_cols] < job->from - 1e-9)
-        r0++;
-    if (job->to >= 0)
-        while (r1 > r0 && t.data[(size_t)(r1 - 1) * (size_t)t.n_cols] > job->to + 1e-9)
-            r1--;
-    in->n_target = r1 - r0;
-    if (in->n_target < 3) {
-        snprintf(err, sizeof err,
-                 "%s: %d samples in the window, shorter than two control intervals (3 samples)",
-                 job->target, in->n_target);
-        msyn_table_free(&t);
-        return bad(job, err);
-    }
-    in->t = malloc(sizeof(double) * (size_t)in->n_target);
-    in->q = malloc(sizeof(double) * 3 * (size_t)in->n_target);
-    in->t_offset = t.data[(size_t)r0 * (size_t)t.n_cols];
-    for (int r = r0; r < r1; r++) {
-        const double *row = t.data + (size_t)r * (size_t)t.n_cols;
-        in->t[r - r0] = (r - r0) * dt;
-        for (int j = 0; j < 3; j++)
-            in->q[3 * (r - r0) + j] = row[c[j]] * M_PI / 180.0;
-    }
-    msyn_table_free(&t);
+    in->n_target = f.n;
+    in->t = f.t; // the job owns them from here
+    in->q = f.q;
+    in->t_offset = f.t_offset;
     return 0;
 }
 

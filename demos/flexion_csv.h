@@ -1,0 +1,25 @@
+// The design's trajectory CSV of the three flexion DOF (time_s,
+// shoulder_flexion_deg, elbow_flexion_deg, wrist_flexion_deg), uniformly
+// sampled: read, checked and cut to a time window, as `msyn pipeline` takes its
+// target and `msyn throw` the recorded throw.
+#ifndef MSYN_FLEXION_CSV_H
+#define MSYN_FLEXION_CSV_H
+
+#include <stddef.h>
+
+/// A window of flexion samples (owned: msyn_flexion_free).
+typedef struct msyn_flexion {
+    int n;            ///< samples
+    double *t;        ///< n times (s), from 0 at the window's first sample
+    double *q;        ///< n x 3 angles (rad)
+    double t_offset;  ///< the file's time of the first sample (s)
+    double period;    ///< sampling period (s)
+} msyn_flexion;
+
+/// Read path, keep the rows in [from, to] s (to < 0: to the end); at least 3
+/// samples. 0, or MSYN_EPARSE/EINVAL/EIO/ENOMEM with "FILE:LINE:COL (column): ..." in err.
+int msyn_flexion_read(const char *path, double from, double to, msyn_flexion *f, char *err,
+                      size_t err_len);
+void msyn_flexion_free(msyn_flexion *f);
+
+#endif
