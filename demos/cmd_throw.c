@@ -7,6 +7,7 @@
 #include "plot.h"
 #include "skel_throw.h"
 #include "throw_frames.h"
+#include "throw_input.h"
 
 #include <getopt.h>
 #include <json.h>
@@ -20,18 +21,26 @@ enum { MAX_TARGETS = 4 };
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: msyn throw [--from-twin] [--target-distance D[,D...]] [--release-time S]\n"
-            "                  [--restitution E] [--friction MU] [--report FILE.json] [--frames]\n"
-            "                  --out DIR\n\n"
-            "The recorded twin's throw on the skeleton (hidden parameters P*, synergies W*,\n"
-            "coefficients C*(t), the other DOF following the recorded motion) with a size-5\n"
-            "football (0.43 kg, r 0.11 m) in the right hand, released at peak hand speed along\n"
-            "the throw direction; free flight, ground and target contacts through ODE.\n"
-            "  --target-distance D  adapt C(t) (W fixed) and the release\n"
-            "                       time so the ball lands on a target D m ahead (up to 4 targets,\n"
-            "                       comma separated): c_j(t) = g_j c*_j(t - s_j); cost = landing\n"
-            "                       error + change from C*(t)\n"
-            "                       + effort. Reports whether each lands within 10 cm.\n"
+            "usage: msyn throw [--from-twin | --synergies W.csv --coeffs C.csv --params P.json\n"
+            "                  [--recorded T.csv] [--kinematics K.csv]] [--target-distance D[,D...]]\n"
+            "                  [--release-time S] [--restitution E] [--friction MU]\n"
+            "                  [--report FILE.json] [--frames] --out DIR\n\n"
+            "A recorded throw on the skeleton with a size-5 football (0.43 kg, r 0.11 m) in the\n"
+            "right hand, released at peak hand speed along the throw direction; free flight,\n"
+            "ground and target contacts through ODE. The other DOF follow the recorded motion.\n"
+            "  --from-twin          the twin's own throw: its hidden parameters P*, synergies W*,\n"
+            "                       coefficients C*(t) (the default)\n"
+            "  --synergies W.csv    a calibrated model instead: W (rows m1..m6), C(t), muscle\n"
+            "  --coeffs C.csv       parameters, e.g. msyn pipeline's W.csv, C_adapted.csv and\n"
+            "  --params P.json      params_calibrated.json\n"
+            "  --recorded T.csv     the flexion angles C.csv replays (its first sample is the start\n"
+            "                       pose; default models/data/twin/target.csv)\n"
+            "  --kinematics K.csv   the other DOF (default models/data/twin/kinematics.csv)\n"
+            "  --target-distance D  adapt C(t) (W fixed) and the release time so the ball lands on\n"
+            "                       a target D m ahead (up to 4 targets, comma separated):\n"
+            "                       c_j(t) = g_j c_j(t - s_j); cost = landing error + change from\n"
+            "                       the recorded C(t) and release + effort. Reports whether each\n"
+            "                       lands within 10 cm.\n"
             "  --release-time S     without a target: release at S s instead of at peak speed\n"
             "  --restitution E      ball bounce, [0, 1] (default 0.5)\n"
             "  --friction MU        ball friction, >= 0 (default 0.6)\n"
@@ -76,15 +85,16 @@ static json_object *ball_json(const msyn_ball_report *b, double D, const double 
 static int write_C(const char *path, const msyn_skel_throw *s, const msyn_skel_throw_result *r,
                    char *err, size_t n)
 {
-    const char *names[1 + MSYN_ST_N] = {"time_s", "c1", "c2", "c3", "c4", "c5"};
+    int N = s->n_syn;
+    const char *names[1 + MSYN_ST_NMAX] = {"time_s", "c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8"};
     msyn_table t;
-    int rc = msyn_table_init(&t, s->n_target, 1 + MSYN_ST_N, names, NULL, NULL);
+    int rc = msyn_table_init(&t, s->n_target, 1 + N, names, NULL, NULL);
     if (rc)
         return msyn_fail(err, n, rc, "out of memory");
     for (int k = 0; k < s->n_target; k++) {
-        t.data[k * (1 + MSYN_ST_N)] = s->target_time[k];
-        for (int j = 0; j < MSYN_ST_N; j++)
-            t.data[k * (1 + MSYN_ST_N) + 1 + j] = msyn_skel_throw_coeff(s, r, k, j);
+        t.data[k * (1 + N)] = s->target_time[k];
+        for (int j = 0; j < N; j++)
+            t.data[k * (1 + N) + 1 + j] = msyn_skel_throw_coeff(s, r, k, j);
     }
     rc = msyn_table_write(path, &t, 9, err, n);
     msyn_table_free(&t);
@@ -110,18 +120,19 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
                 const double *D, int nt, char *err, size_t n)
 {
     static double px[MAX_TARGETS][400], pz[MAX_TARGETS][400];
-    static double ct[MAX_TARGETS + 1][MSYN_ST_N][400], tt[400];
+    static double ct[MAX_TARGETS + 1][MSYN_ST_NMAX][400], tt[400];
     static char lab[MAX_TARGETS][32], title[MAX_TARGETS][64];
-    static const char *const cname[MSYN_ST_N] = {"c1", "c2", "c3", "c4", "c5"};
-    msyn_series ps[MAX_TARGETS], cs[MAX_TARGETS][2 * MSYN_ST_N];
+    static const char *const cname[MSYN_ST_NMAX] = {"c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8"};
+    msyn_series ps[MAX_TARGETS], cs[MAX_TARGETS][2 * MSYN_ST_NMAX];
+    int N = s->n_syn;
     msyn_panel p[1 + MAX_TARGETS];
     int m = s->n_target < 400 ? s->n_target : 400;
     const msyn_ball_def *bd = &s->ball_def;
     for (int k = 0; k < m; k++)
         tt[k] = s->target_time[k];
-    for (int j = 0; j < MSYN_ST_N; j++)
+    for (int j = 0; j < N; j++)
         for (int k = 0; k < m; k++)
-            ct[MAX_TARGETS][j][k] = s->C0[k * MSYN_ST_N + j];
+            ct[MAX_TARGETS][j][k] = s->C0[k * N + j];
     for (int i = 0; i < nt; i++) {
         for (int k = 0; k < r[i].n_path; k++) {
             const double *q = r[i].path + 4 * k;
@@ -130,16 +141,16 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
         }
         snprintf(lab[i], sizeof lab[i], "target %.1f m", D[i]);
         ps[i] = (msyn_series){.label = lab[i], .x = px[i], .y = pz[i], .n = r[i].n_path, .color = i + 1};
-        for (int j = 0; j < MSYN_ST_N; j++) {
+        for (int j = 0; j < N; j++) {
             for (int k = 0; k < m; k++)
                 ct[i][j][k] = msyn_skel_throw_coeff(s, &r[i], k, j);
             cs[i][j] = (msyn_series){.label = cname[j], .x = tt, .y = ct[i][j], .n = m, .color = j + 1};
-            cs[i][MSYN_ST_N + j] = (msyn_series){.x = tt, .y = ct[MAX_TARGETS][j], .n = m,
-                                                 .dashed = 1, .color = j + 1};
+            cs[i][N + j] = (msyn_series){.x = tt, .y = ct[MAX_TARGETS][j], .n = m, .dashed = 1,
+                                         .color = j + 1};
         }
         snprintf(title[i], sizeof title[i], "C(t) for %.1f m (dashed: recorded)", D[i]);
         p[1 + i] = (msyn_panel){.title = title[i], .xlabel = "time (s)", .ylabel = "c",
-                                .series = cs[i], .n_series = 2 * MSYN_ST_N};
+                                .series = cs[i], .n_series = 2 * N};
     }
     p[0] = (msyn_panel){.title = "ball paths", .xlabel = "distance ahead (m)", .ylabel = "height (m)",
                         .series = ps, .n_series = nt};
@@ -156,12 +167,24 @@ int msyn_cmd_throw(int argc, char **argv)
         {"release-time", required_argument, 0, 'r'}, {"restitution", required_argument, 0, 'e'},
         {"friction", required_argument, 0, 'f'},     {"report", required_argument, 0, 'R'},
         {"out", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
-        {"frames", no_argument, 0, 'F'},
+        {"frames", no_argument, 0, 'F'},            {"synergies", required_argument, 0, 'W'},
+        {"coeffs", required_argument, 0, 'C'},       {"params", required_argument, 0, 'P'},
+        {"recorded", required_argument, 0, 'Q'},     {"kinematics", required_argument, 0, 'K'},
         {0, 0, 0, 0}};
+    static msyn_throw_input source;
+    memset(&source, 0, sizeof source);
+    source.recorded = "models/data/twin/target.csv";
+    source.kinematics = "models/data/twin/kinematics.csv";
+    int from_twin = 0;
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
         switch (c) {
-        case 'T': break;
+        case 'T': from_twin = 1; break;
+        case 'W': source.synergies = optarg; break;
+        case 'C': source.coeffs = optarg; break;
+        case 'P': source.params = optarg; break;
+        case 'Q': source.recorded = optarg; break;
+        case 'K': source.kinematics = optarg; break;
         case 'F': frames = 1; break;
         case 'D': {
             char buf[256];
@@ -204,6 +227,15 @@ int msyn_cmd_throw(int argc, char **argv)
         fprintf(stderr, "msyn throw: %s\n", out ? "unexpected argument" : "--out DIR is required");
         return MSYN_EXIT_BAD_INPUT;
     }
+    int given = !!source.synergies + !!source.coeffs + !!source.params;
+    if (given && given < 3) {
+        fprintf(stderr, "msyn throw: --synergies, --coeffs and --params go together\n");
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    if (given && from_twin) {
+        fprintf(stderr, "msyn throw: give --from-twin or --synergies/--coeffs/--params, not both\n");
+        return MSYN_EXIT_BAD_INPUT;
+    }
     if (!(restitution >= 0 && restitution <= 1) || !(friction >= 0)) {
         fprintf(stderr, "msyn throw: --restitution must be in [0, 1], --friction >= 0\n");
         return MSYN_EXIT_BAD_INPUT;
@@ -218,10 +250,22 @@ int msyn_cmd_throw(int argc, char **argv)
     }
     char err[512];
     static msyn_skel_throw s;
-    int rc = msyn_skel_throw_init(&s, err, sizeof err);
+    msyn_skel_throw_def def;
+    int rc;
+    if (given) {
+        if ((rc = msyn_throw_input_load(&source, 0.002, &def))) {
+            msyn_throw_input_free(&source);
+            return rc;
+        }
+        rc = msyn_skel_throw_init(&s, &def, err, sizeof err);
+    } else {
+        rc = msyn_skel_throw_init_twin(&s, err, sizeof err);
+    }
     if (rc) {
         fprintf(stderr, "msyn throw: %s\n", err);
-        return MSYN_EXIT_INTERNAL;
+        msyn_throw_input_free(&source);
+        return rc == MSYN_EINVAL || (given && rc == MSYN_EDIVERGED) ? MSYN_EXIT_BAD_INPUT
+                                                                    : MSYN_EXIT_INTERNAL;
     }
     s.ball_def.restitution = restitution;
     s.ball_def.friction = friction;
@@ -232,41 +276,48 @@ int msyn_cmd_throw(int argc, char **argv)
     if (rc) {
         fprintf(stderr, "msyn throw: %s\n", err[0] ? err : msyn_strerror(rc));
         msyn_skel_throw_free(&s);
+        msyn_throw_input_free(&source);
         return MSYN_EXIT_INTERNAL;
     }
     const msyn_ball_report *b = &nominal.report;
-    printf("recorded throw: release %.3f s at %.2f m/s, %.1f deg, %.2f m high; lands %.3f m "
-           "ahead after %.3f s\n", b->release_time_s, b->release_speed_mps, b->release_angle_deg,
-           b->release_pos[2], b->landing_distance_m, b->flight_time_s);
+    printf("recorded throw (%s): release %.3f s at %.2f m/s, %.1f deg, %.2f m high; lands %.3f m "
+           "ahead after %.3f s\n", given ? "calibrated model" : "the twin's truth",
+           b->release_time_s, b->release_speed_mps, b->release_angle_deg, b->release_pos[2],
+           b->landing_distance_m, b->flight_time_s);
     int hits = 0;
     for (int i = 0; i < nt; i++) {
         b = &res[i].report;
         int hit = b->landed && b->landing_error_m < 0.1;
         hits += hit;
-        printf("target %.2f m: gains %.2f %.2f %.2f %.2f %.2f, shifts (ms) %.0f %.0f %.0f %.0f %.0f, "
-               "release %.3f s at %.2f m/s, %.1f deg; lands %.3f m ahead, %.3f m from the centre: "
-               "%s\n", D[i], res[i].gain[0], res[i].gain[1], res[i].gain[2], res[i].gain[3],
-               res[i].gain[4], 1e3 * res[i].shift[0], 1e3 * res[i].shift[1], 1e3 * res[i].shift[2],
-               1e3 * res[i].shift[3], 1e3 * res[i].shift[4], b->release_time_s,
-               b->release_speed_mps, b->release_angle_deg, b->landing_distance_m,
-               b->landing_error_m, hit ? "hit (within 10 cm)" : "MISSED (more than 10 cm)");
+        printf("target %.2f m: gains", D[i]);
+        for (int j = 0; j < s.n_syn; j++)
+            printf(" %.2f", res[i].gain[j]);
+        printf(", shifts (ms)");
+        for (int j = 0; j < s.n_syn; j++)
+            printf(" %.0f", 1e3 * res[i].shift[j]);
+        printf(", release %.3f s at %.2f m/s, %.1f deg; lands %.3f m ahead, %.3f m from the "
+               "centre: %s\n", b->release_time_s, b->release_speed_mps, b->release_angle_deg,
+               b->landing_distance_m, b->landing_error_m,
+               hit ? "hit (within 10 cm)" : "MISSED (more than 10 cm)");
     }
     if (msyn_cli_mkdir("throw", out)) {
         msyn_skel_throw_free(&s);
+        msyn_throw_input_free(&source);
         return MSYN_EXIT_BAD_INPUT;
     }
     char path[4096];
     json_object *o = json_object_new_object();
-    const double ones[MSYN_ST_N] = {1, 1, 1, 1, 1}, zeros[MSYN_ST_N] = {0};
-    json_object_object_add(o, "recorded", ball_json(&nominal.report, 0, ones, zeros, MSYN_ST_N));
+    const double ones[MSYN_ST_NMAX] = {1, 1, 1, 1, 1, 1, 1, 1}, zeros[MSYN_ST_NMAX] = {0};
+    json_object_object_add(o, "model", json_object_new_string(source.synergies ? "calibrated" : "twin"));
+    json_object_object_add(o, "recorded", ball_json(&nominal.report, 0, ones, zeros, s.n_syn));
     json_object *arr = json_object_new_array();
     for (int i = 0; i < nt; i++)
-        json_object_array_add(arr, ball_json(&res[i].report, D[i], res[i].gain, res[i].shift, MSYN_ST_N));
+        json_object_array_add(arr, ball_json(&res[i].report, D[i], res[i].gain, res[i].shift, s.n_syn));
     json_object_object_add(o, "targets", arr);
     json_object_object_add(o, "targets_hit", json_object_new_int(hits));
     // the first throw's fields at the top level: the target's if any, else the recorded one's
     json_object *first = ball_json(nt ? &res[0].report : &nominal.report, nt ? D[0] : 0,
-                                   nt ? res[0].gain : ones, nt ? res[0].shift : zeros, MSYN_ST_N);
+                                   nt ? res[0].gain : ones, nt ? res[0].shift : zeros, s.n_syn);
     json_object_object_foreach(first, key, val) json_object_object_add(o, key, json_object_get(val));
     json_object_put(first);
     rc = msyn_json_write_file(report ? report : msyn_cli_path(path, sizeof path, out, "report.json"),
@@ -319,6 +370,7 @@ int msyn_cmd_throw(int argc, char **argv)
                                    sizeof err);
     }
     msyn_skel_throw_free(&s);
+    msyn_throw_input_free(&source);
     if (rc) {
         fprintf(stderr, "msyn throw: %s\n", err);
         return MSYN_EXIT_INTERNAL;

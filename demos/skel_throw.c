@@ -31,6 +31,7 @@ void msyn_skel_throw_free(msyn_skel_throw *s)
         msyn_skeleton_destroy(s->sk);
     msyn_twin_free(&s->tw);
     free(s->target_time);
+    free(s->target);
     free(s->C0);
     free(s->C);
     memset(s, 0, sizeof *s);
@@ -46,18 +47,30 @@ static void add_path(msyn_skel_throw_result *r, const msyn_ball *b, double t)
     row[0] = t, row[1] = p[0], row[2] = p[1], row[3] = p[2];
 }
 
+// Recorded coefficient j at time t (s): linear between samples, held past the ends.
+static double coeff_at(const msyn_skel_throw *s, int j, double t)
+{
+    int nt = s->n_target, N = s->n_syn;
+    double period = s->target_time[1] - s->target_time[0], x = (t - s->target_time[0]) / period;
+    if (!(x > 0.0))
+        return s->C0[j];
+    if (x >= nt - 1)
+        return s->C0[(nt - 1) * N + j];
+    int k = (int)x;
+    double w = x - k;
+    return (1.0 - w) * s->C0[k * N + j] + w * s->C0[(k + 1) * N + j];
+}
+
 // One rollout: C from the gains, the ball created at the start pose, the throw,
 // then flight with the arm's last targets held; path sampled if r is given.
 static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *bd,
                    msyn_skel_throw_result *r, double *peak_dir, double *peak_t)
 {
-    int N = MSYN_ST_N, nt = s->n_target;
+    int N = s->n_syn, nt = s->n_target;
     for (int k = 0; k < nt; k++)
         for (int j = 0; j < N; j++)
             s->C[k * N + j] = fmax(0.0, (gain ? gain[j] : 1.0) *
-                                            (s->shift[j] == 0.0 ? s->C0[k * N + j]
-                                             : msyn_twin_coeff(&s->tw, j, (s->target_time[k] - s->shift[j]) /
-                                                                          s->target_time[nt - 1])));
+                                            coeff_at(s, j, s->target_time[k] - s->shift[j]));
     msyn_throw_sim_reset(&s->sim, s->model, s->st, s->C, MSYN_INPUT_EXCITATION);
     char err[256];
     int rc = msyn_ball_create(&s->ball, s->sk->world, s->sk->body[s->hand], bd, err, sizeof err);
@@ -87,15 +100,17 @@ static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *
         }
     }
     double t = s->target_time[nt - 1];
-    long steps = lround(s->after / dt);
+    long steps = lround(s->after / dt), every = lround(0.01 / dt); // the flight sampled every 10 ms
+    if (every < 1)
+        every = 1;
     for (long i = 0; !rc && i < steps && !s->ball.report.landed; i++, t += dt) {
         msyn_skeleton_drive(s->sk, dt);
         if (msyn_apply(s->model, s->st, dt))
             rc = MSYN_EDIVERGED;
         msyn_ball_step(&s->ball, t, dt);
-        if (r && (i + 1) % 10 == 0)
+        if (r && (i + 1) % every == 0)
             add_path(r, &s->ball, t + dt);
-        if (s->on_sample && (i + 1) % 10 == 0)
+        if (s->on_sample && (i + 1) % every == 0)
             s->on_sample(s->sample_ctx, s, t + dt);
     }
     if (r)
@@ -107,49 +122,46 @@ static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *
     return rc;
 }
 
-int msyn_skel_throw_init(msyn_skel_throw *s, char *err, size_t n)
+int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err, size_t n)
 {
+    msyn_twin tw = s->tw; // kept: msyn_skel_throw_init_twin made it (else zero)
     memset(s, 0, sizeof *s);
-    msyn_twin_def td = msyn_default_twin_def();
-    int rc = msyn_twin_make(&td, &s->tw, err, n);
-    if (rc)
-        return rc;
-    s->sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, n);
-    if (!s->sk) {
+    s->tw = tw;
+    s->sk = def->skeleton;
+    int nt = def->n_target, N = def->n_synergies;
+    if (!s->sk || !def->params || !def->W || !def->C || !def->target_time || !def->target) {
         msyn_skel_throw_free(s);
-        return MSYN_EINVAL;
+        return msyn_fail(err, n, MSYN_EINVAL, "throw: incomplete definition");
+    }
+    if (N < 1 || N > MSYN_ST_NMAX || nt < 3 || def->params->n_muscles != MSYN_ST_MUSCLES) {
+        msyn_skel_throw_free(s);
+        return msyn_fail(err, n, MSYN_EINVAL, "throw: %d synergies (1..%d), %d samples (>= 3), "
+                         "%d muscles (%d)", N, MSYN_ST_NMAX, nt, def->params->n_muscles,
+                         MSYN_ST_MUSCLES);
     }
     s->hand = msyn_skeleton_find_body(s->sk, "r_hand");
-    s->n_target = s->tw.n_target;
-    int nt = s->n_target, N = MSYN_ST_N;
+    s->n_target = nt;
+    s->n_syn = N;
     s->target_time = malloc(sizeof(double) * (size_t)nt);
+    s->target = malloc(sizeof(double) * 3 * (size_t)nt);
     s->C0 = malloc(sizeof(double) * (size_t)nt * N);
     s->C = malloc(sizeof(double) * (size_t)nt * N);
-    if (!s->target_time || !s->C0 || !s->C || s->hand < 0) {
+    if (!s->target_time || !s->target || !s->C0 || !s->C || s->hand < 0) {
         msyn_skel_throw_free(s);
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     }
-    for (int k = 0; k < nt; k++) {
-        s->target_time[k] = k / td.target_rate;
-        for (int j = 0; j < N; j++)
-            s->C0[k * N + j] = msyn_twin_coeff(&s->tw, j, (double)k / (nt - 1));
-    }
-    // W of the six model muscles: the rows of their recorded channels
-    for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
-        int row = 0;
-        while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
-            row++;
-        for (int j = 0; j < N; j++)
-            s->W[i * N + j] = s->tw.W[row * N + j];
-    }
+    memcpy(s->target_time, def->target_time, sizeof(double) * (size_t)nt);
+    memcpy(s->target, def->target, sizeof(double) * 3 * (size_t)nt);
+    memcpy(s->C0, def->C, sizeof(double) * (size_t)nt * N);
+    memcpy(s->W, def->W, sizeof(double) * MSYN_ST_MUSCLES * N);
     dJointID flex[3];
     int fd[3];
     for (int j = 0; j < 3; j++) {
         flex[j] = msyn_skeleton_hinge(s->sk, msyn_skeleton_flexion_dofs[j]);
         fd[j] = msyn_skeleton_find_dof(s->sk, msyn_skeleton_flexion_dofs[j]);
     }
-    msyn_param_set_copy(&s->ps, &s->tw.truth);
-    rc = msyn_param_set_bind(&s->ps, msyn_arm_dof_names, flex, 3, err, n);
+    msyn_param_set_copy(&s->ps, def->params);
+    int rc = msyn_param_set_bind(&s->ps, msyn_arm_dof_names, flex, 3, err, n);
     if (!rc) {
         msyn_model_def md = msyn_param_set_model_def(&s->ps);
         md.synergies = s->W;
@@ -160,12 +172,11 @@ int msyn_skel_throw_init(msyn_skel_throw *s, char *err, size_t n)
             rc = MSYN_EINVAL;
     }
     if (!rc) {
-        s->kin = (msyn_signal){.n_samples = nt, .n_channels = s->tw.n_dof, .time = s->target_time,
-                               .value = s->tw.kinematics};
-        msyn_throw_def def = {.skeleton = s->sk, .kinematics = &s->kin, .target_time = s->target_time,
-                              .target = s->tw.target_clean, .n_target = nt, .dt = 1e-3};
-        memcpy(def.flexion_dof, fd, sizeof fd);
-        rc = msyn_throw_sim_init(&s->sim, &def, s->model, err, n);
+        msyn_throw_def td = {.skeleton = s->sk, .kinematics = def->kinematics,
+                             .kinematics_rate = def->kinematics_rate, .target_time = s->target_time,
+                             .target = s->target, .n_target = nt, .dt = def->dt};
+        memcpy(td.flexion_dof, fd, sizeof fd);
+        rc = msyn_throw_sim_init(&s->sim, &td, s->model, err, n);
     }
     if (rc) {
         msyn_skel_throw_free(s);
@@ -187,7 +198,6 @@ int msyn_skel_throw_init(msyn_skel_throw *s, char *err, size_t n)
         return msyn_fail(err, n, rc, "throw: the recorded throw diverged");
     }
     bd.release_time = t_peak;
-    s->release0 = t_peak;
     bd.direction[0] = dir[0];
     bd.direction[1] = dir[1];
     bd.origin[0] = origin[0];
@@ -204,7 +214,61 @@ int msyn_skel_throw_init(msyn_skel_throw *s, char *err, size_t n)
     bd.direction[1] = dy / hypot(dx, dy);
     bd.release_time = -1;
     s->ball_def = bd;
+    // the recorded throw's own release (peak hand speed along that direction):
+    // where the fit's release time starts and what moving it is measured from
+    rc = rollout(s, NULL, &bd, &nom, NULL, NULL);
+    if (rc || !nom.report.release_count) {
+        msyn_skel_throw_free(s);
+        return msyn_fail(err, n, MSYN_EDIVERGED, "throw: the recorded throw releases nothing");
+    }
+    s->release0 = nom.report.release_time_s;
     return 0;
+}
+
+int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t n)
+{
+    memset(s, 0, sizeof *s);
+    msyn_twin_def td = msyn_default_twin_def();
+    int rc = msyn_twin_make(&td, &s->tw, err, n);
+    if (rc)
+        return rc;
+    int nt = s->tw.n_target, N = MSYN_TWIN_SYNERGIES;
+    double *time = malloc(sizeof(double) * (size_t)nt), *C = malloc(sizeof(double) * (size_t)nt * N);
+    double W[MSYN_ST_MUSCLES * MSYN_TWIN_SYNERGIES];
+    msyn_signal kin = {.n_samples = nt, .n_channels = s->tw.n_dof, .time = time,
+                       .value = s->tw.kinematics};
+    msyn_skel_throw_def def = {.skeleton = msyn_skeleton_create_default(1.86, 72.0, 0, err, n),
+                               .params = &s->tw.truth, .W = W, .n_synergies = N, .C = C,
+                               .target_time = time, .target = s->tw.target_clean, .n_target = nt,
+                               .kinematics = &kin, .dt = 2e-3};
+    if (!time || !C || !def.skeleton) {
+        free(time), free(C);
+        msyn_skel_throw_free(s);
+        if (def.skeleton)
+            msyn_skeleton_destroy(def.skeleton);
+        return def.skeleton ? msyn_fail(err, n, MSYN_ENOMEM, "out of memory") : MSYN_EINVAL;
+    }
+    for (int k = 0; k < nt; k++) {
+        time[k] = k / td.target_rate;
+        for (int j = 0; j < N; j++)
+            C[k * N + j] = msyn_twin_coeff(&s->tw, j, (double)k / (nt - 1));
+    }
+    // W of the six model muscles: the rows of their recorded channels
+    for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
+        int row = 0;
+        while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
+            row++;
+        for (int j = 0; j < N; j++)
+            W[i * N + j] = s->tw.W[row * N + j];
+    }
+    rc = msyn_skel_throw_init(s, &def, err, n); // keeps s->tw
+    if (!rc) { // the kinematics from now on: the throw's own copy of the times
+        s->kin = kin;
+        s->kin.time = s->target_time;
+        s->sim.def.kinematics = &s->kin;
+    }
+    free(time), free(C);
+    return rc;
 }
 
 int msyn_skel_throw_eval(msyn_skel_throw *s, const double *gain, double release_time,
@@ -213,7 +277,7 @@ int msyn_skel_throw_eval(msyn_skel_throw *s, const double *gain, double release_
     msyn_ball_def bd = s->ball_def;
     bd.target_distance = target_distance;
     bd.release_time = release_time;
-    for (int j = 0; j < MSYN_ST_N; j++)
+    for (int j = 0; j < s->n_syn; j++)
         r->gain[j] = gain ? gain[j] : 1.0, r->shift[j] = s->shift[j];
     return rollout(s, gain, &bd, r, NULL, NULL);
 }
@@ -221,9 +285,8 @@ int msyn_skel_throw_eval(msyn_skel_throw *s, const double *gain, double release_
 double msyn_skel_throw_coeff(const msyn_skel_throw *s, const msyn_skel_throw_result *r, int k, int j)
 {
     if (!r)
-        return s->C0[k * MSYN_ST_N + j];
-    double tau = (s->target_time[k] - r->shift[j]) / s->target_time[s->n_target - 1];
-    return fmax(0.0, r->gain[j] * msyn_twin_coeff(&s->tw, j, tau));
+        return s->C0[k * s->n_syn + j];
+    return fmax(0.0, r->gain[j] * coeff_at(s, j, s->target_time[k] - r->shift[j]));
 }
 
 typedef struct fit_ctx {
@@ -237,9 +300,10 @@ static double cost(unsigned nx, const double *x, double *grad, void *data)
 {
     (void)grad;
     fit_ctx *f = data;
-    for (int j = 0; j < MSYN_ST_N; j++)
-        f->s->shift[j] = x[MSYN_ST_N + 1 + j];
-    int bad = msyn_skel_throw_eval(f->s, x, x[MSYN_ST_N], f->D, &f->trial);
+    int N = f->s->n_syn;
+    for (int j = 0; j < N; j++)
+        f->s->shift[j] = x[N + 1 + j];
+    int bad = msyn_skel_throw_eval(f->s, x, x[N], f->D, &f->trial);
     memset(f->s->shift, 0, sizeof f->s->shift);
     if (bad || !f->trial.report.landed) {
         f->failed++;
@@ -250,15 +314,16 @@ static double cost(unsigned nx, const double *x, double *grad, void *data)
     const double *p = f->trial.report.landing_point;
     double e = hypot(p[0] - bd->origin[0] - f->D * bd->direction[0],
                      p[1] - bd->origin[1] - f->D * bd->direction[1]), change = 0;
-    for (int j = 0; j < MSYN_ST_N; j++) // a gain of 2 or a shift of 50 ms cost alike
-        change += (x[j] - 1) * (x[j] - 1) + pow(x[MSYN_ST_N + 1 + j] / 0.05, 2);
+    for (int j = 0; j < N; j++) // a gain of 2 or a shift of 50 ms cost alike
+        change += (x[j] - 1) * (x[j] - 1) + pow(x[N + 1 + j] / 0.05, 2);
+    change += pow((x[N] - f->s->release0) / 0.01, 2); // as 10 ms moving the release
     (void)nx;
     double effort = 0; // mean squared excitation W C
     for (int k = 0; k < f->s->n_target; k++)
         for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
             double u = 0;
-            for (int j = 0; j < MSYN_ST_N; j++)
-                u += f->s->W[i * MSYN_ST_N + j] * f->s->C[k * MSYN_ST_N + j];
+            for (int j = 0; j < N; j++)
+                u += f->s->W[i * N + j] * f->s->C[k * N + j];
             effort += u * u;
         }
     effort /= f->s->n_target * MSYN_ST_MUSCLES;
@@ -279,39 +344,42 @@ int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r,
     f.s = s;
     f.D = D;
     f.best.cost = INFINITY;
-    // the gains, then the release time (from the recorded throw's peak-speed release)
-    enum { NX = 2 * MSYN_ST_N + 1 };
-    double x[NX], lo[NX], hi[NX];
-    for (int j = 0; j < MSYN_ST_N; j++) {
-        x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0;
-        x[MSYN_ST_N + 1 + j] = 0.0, lo[MSYN_ST_N + 1 + j] = -0.15, hi[MSYN_ST_N + 1 + j] = 0.15;
+    // the gains, then the release time, then the shifts
+    int N = s->n_syn, nx = 2 * N + 1;
+    double x[2 * MSYN_ST_NMAX + 1], lo[2 * MSYN_ST_NMAX + 1], hi[2 * MSYN_ST_NMAX + 1];
+    double step[2 * MSYN_ST_NMAX + 1];
+    for (int j = 0; j < N; j++) {
+        x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0, step[j] = 0.2;
+        x[N + 1 + j] = 0.0, lo[N + 1 + j] = -0.15, hi[N + 1 + j] = 0.15, step[N + 1 + j] = 0.03;
     }
+    step[N] = 0.05;
     // start from the best of a coarse grid: one gain on every synergy x release time
-    x[MSYN_ST_N] = s->release0;
+    x[N] = s->release0;
     double best = INFINITY, g0 = 1, t0 = s->release0;
     for (int a = 0; a < 6; a++)
         for (int b = -5; b <= 5; b++) {
-            double xg[NX] = {0};
-            for (int j = 0; j < MSYN_ST_N; j++)
+            double xg[2 * MSYN_ST_NMAX + 1] = {0};
+            for (int j = 0; j < N; j++)
                 xg[j] = 0.75 + 0.3 * a;
-            xg[MSYN_ST_N] = s->release0 + 0.02 * b;
-            double c = cost(NX, xg, NULL, &f);
+            xg[N] = s->release0 + 0.02 * b;
+            double c = cost((unsigned)nx, xg, NULL, &f);
             if (c < best)
-                best = c, g0 = xg[0], t0 = xg[MSYN_ST_N];
+                best = c, g0 = xg[0], t0 = xg[N];
         }
-    for (int j = 0; j < MSYN_ST_N; j++)
+    for (int j = 0; j < N; j++)
         x[j] = g0;
-    x[MSYN_ST_N] = t0;
-    lo[MSYN_ST_N] = fmax(0.0, s->release0 - 0.3);
-    hi[MSYN_ST_N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
-    if (x[MSYN_ST_N] < lo[MSYN_ST_N] || x[MSYN_ST_N] > hi[MSYN_ST_N])
-        x[MSYN_ST_N] = 0.5 * (lo[MSYN_ST_N] + hi[MSYN_ST_N]);
-    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, NX);
+    x[N] = t0;
+    lo[N] = fmax(0.0, s->release0 - 0.3);
+    hi[N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
+    if (x[N] < lo[N] || x[N] > hi[N])
+        x[N] = 0.5 * (lo[N] + hi[N]);
+    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
+    if (!o)
+        return msyn_fail(err, n, MSYN_ENOMEM, "throw: cannot create the optimizer");
     nlopt_set_lower_bounds(o, lo);
     nlopt_set_upper_bounds(o, hi);
     nlopt_set_min_objective(o, cost, &f);
     nlopt_set_xtol_rel(o, 1e-4);
-    double step[NX] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.05, 0.03, 0.03, 0.03, 0.03, 0.03};
     nlopt_set_initial_step(o, step);
     double fx;
     nlopt_set_stopval(o, 0.05); // within about 2 cm: enough
@@ -321,9 +389,9 @@ int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r,
         nlopt_optimize(o, x, &fx);
         if (f.best.cost < 0.05)
             break;
-        memcpy(x, f.best.gain, sizeof(double) * MSYN_ST_N);
-        memcpy(x + MSYN_ST_N + 1, f.best.shift, sizeof(double) * MSYN_ST_N);
-        x[MSYN_ST_N] = fmin(hi[MSYN_ST_N], fmax(lo[MSYN_ST_N], f.best.report.release_time_s));
+        memcpy(x, f.best.gain, sizeof(double) * (size_t)N);
+        memcpy(x + N + 1, f.best.shift, sizeof(double) * (size_t)N);
+        x[N] = fmin(hi[N], fmax(lo[N], f.best.report.release_time_s));
     }
     nlopt_destroy(o);
     if (!isfinite(f.best.cost))

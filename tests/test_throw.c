@@ -1,6 +1,7 @@
 // msyn throw: the twin's throw with a ball on the skeleton, released once; a
-// throw adapted to a 2 m target lands within 10 cm; bad input exits 2 and
-// writes nothing.
+// throw adapted to a 2 m target lands within 10 cm; so does a 4 m throw of the
+// model the pipeline calibrated (its W.csv, C_adapted.csv, parameters); bad
+// input exits 2 and writes nothing.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -80,7 +81,7 @@ static void recorded_throw_releases_once(void **s)
     static msyn_skel_throw st;
     static msyn_skel_throw_result r;
     char err[256];
-    assert_int_equal(msyn_skel_throw_init(&st, err, sizeof err), 0);
+    assert_int_equal(msyn_skel_throw_init_twin(&st, err, sizeof err), 0);
     assert_int_equal(msyn_skel_throw_eval(&st, NULL, -1.0, 0.0, &r), 0);
     const msyn_ball_report *b = &r.report;
     print_message("recorded throw: release %.3f s at %.2f m/s, %.1f deg; lands %.3f m ahead, "
@@ -128,6 +129,28 @@ static void adapted_throw_hits_2m(void **s)
     assert_int_equal(count_names("t2", ".tmp") + count_names("t2/frames", ".tmp"), 0);
 }
 
+// The pipeline's calibrated model (msyn demo's outputs) throws to 4 m.
+static void calibrated_model_hits_4m(void **s)
+{
+    (void)s;
+    assert_int_equal(run("demo --out $D/demo"), 0);
+    assert_int_equal(run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                         "--params $D/demo/params_calibrated.json --target-distance 4 --out $D/t4"), 0);
+    char p[512];
+    snprintf(p, sizeof p, "%s/t4/report.json", dir);
+    json_object *o = json_object_from_file(p), *v;
+    assert_non_null(o);
+    assert_true(json_object_object_get_ex(o, "model", &v));
+    assert_string_equal(json_object_get_string(v), "calibrated");
+    assert_true(json_object_object_get_ex(o, "landing_error_m", &v));
+    double e = json_object_get_double(v);
+    assert_true(json_object_object_get_ex(o, "release_angle_deg", &v));
+    print_message("calibrated model, 4 m target: landing error %.3f m, release angle %.1f deg\n", e,
+                  json_object_get_double(v));
+    assert_true(e < 0.1);
+    json_object_put(o);
+}
+
 // The GIF alone: one frame per sample shown for the time to the next one; an
 // unwritable path is MSYN_EIO naming the file, and leaves nothing.
 static void frames_gif(void **s)
@@ -159,7 +182,18 @@ static void bad_input(void **s)
                            "throw --restitution 2 --out $D/bad", "throw --target-distance 1,2,3,4,5 --out $D/bad",
                            "throw --release-time 9 --out $D/bad", "throw --target-distance 2 --release-time 1 --out $D/bad",
                            "throw --target-distance 2",
-                           "throw --bogus --out $D/bad"};
+                           "throw --bogus --out $D/bad",
+                           "throw --synergies $D/demo/W.csv --out $D/bad",
+                           "throw --from-twin --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                           "--params $D/demo/params_calibrated.json --out $D/bad",
+                           // rows that are not m1..m6; C against a recorded throw of other length
+                           "throw --synergies $D/demo/C_adapted.csv --coeffs $D/demo/C_adapted.csv "
+                           "--params $D/demo/params_calibrated.json --out $D/bad",
+                           "throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                           "--params $D/demo/params_calibrated.json --recorded models/data/cmu/124_01_flexion.csv "
+                           "--out $D/bad",
+                           "throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                           "--params $D/demo/W.csv --out $D/bad"};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int rc = run(cases[i]);
         if (rc != 2)
@@ -193,6 +227,7 @@ int main(void)
         cmocka_unit_test(recorded_throw_releases_once),
         cmocka_unit_test(adapted_throw_hits_2m),
         cmocka_unit_test(frames_gif),
+        cmocka_unit_test(calibrated_model_hits_4m), // makes $D/demo for bad_input
         cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

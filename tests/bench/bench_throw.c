@@ -23,7 +23,7 @@ void bench_throw(void)
 {
     static msyn_skel_throw s;
     char err[256];
-    if (msyn_skel_throw_init(&s, err, sizeof err)) {
+    if (msyn_skel_throw_init_twin(&s, err, sizeof err)) {
         fprintf(stderr, "bench_throw: %s\n", err);
         return;
     }

@@ -1,0 +1,83 @@
+#include "throw_input.h"
+#include "cli.h"
+#include "skeleton_table.h"
+#include "synergy_set.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void msyn_throw_input_free(msyn_throw_input *in)
+{
+    msyn_flexion_free(&in->rec);
+    msyn_kinematics_free(&in->kin);
+    free(in->W), free(in->C);
+    in->W = in->C = NULL;
+}
+
+static int bad(const char *msg)
+{
+    fprintf(stderr, "msyn throw: %s\n", msg);
+    return MSYN_EXIT_BAD_INPUT;
+}
+
+int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *def)
+{
+    char err[512];
+    msyn_synergy_set set = {0};
+    if (msyn_synergy_set_read(&set, in->synergies, in->coeffs, err, sizeof err))
+        return bad(err);
+    static const char *const model[MSYN_ST_MUSCLES] = {"m1", "m2", "m3", "m4", "m5", "m6"};
+    int row[MSYN_ST_MUSCLES], N = set.n_synergies, rc = 0;
+    if (msyn_name_map((const char *const *)set.muscles, set.n_muscles, model, MSYN_ST_MUSCLES, row,
+                      err, sizeof err)) {
+        char msg[600];
+        snprintf(msg, sizeof msg, "%s: %s (the rows must be the model's m1..m6)", in->synergies, err);
+        rc = bad(msg);
+    } else if (N > MSYN_ST_NMAX) {
+        snprintf(err, sizeof err, "%s: %d synergies, at most %d", in->synergies, N, MSYN_ST_NMAX);
+        rc = bad(err);
+    } else if (msyn_flexion_read(in->recorded, 0.0, -1.0, &in->rec, err, sizeof err)) {
+        rc = bad(err);
+    } else if (set.n_samples != in->rec.n ||
+               fabs(set.time[1] - set.time[0] - in->rec.period) > 1e-6 * in->rec.period) {
+        snprintf(err, sizeof err, "%s: %d samples every %g s, but the recorded throw %s has %d every "
+                 "%g s (give the target the coefficients were adapted to)", in->coeffs,
+                 set.n_samples, set.time[1] - set.time[0], in->recorded, in->rec.n, in->rec.period);
+        rc = bad(err);
+    } else if (msyn_param_set_read(in->params, &in->ps, err, sizeof err)) {
+        rc = bad(err);
+    }
+    if (!rc) {
+        in->n_syn = N;
+        in->W = malloc(sizeof(double) * MSYN_ST_MUSCLES * (size_t)N);
+        in->C = malloc(sizeof(double) * (size_t)in->rec.n * (size_t)N);
+        if (!in->W || !in->C)
+            rc = bad("out of memory");
+    }
+    for (int i = 0; !rc && i < MSYN_ST_MUSCLES; i++)
+        for (int j = 0; j < N; j++)
+            in->W[i * N + j] = set.W[row[i] * N + j];
+    for (int k = 0; !rc && k < in->rec.n; k++)
+        for (int j = 0; j < N; j++)
+            in->C[k * N + j] = set.C[(size_t)j * (size_t)set.n_samples + (size_t)k];
+    msyn_synergy_set_free(&set);
+    if (rc)
+        return rc;
+    msyn_skeleton *sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+    if (!sk)
+        return bad(err);
+    double span = (in->rec.n - 1) * in->rec.period;
+    rc = msyn_kinematics_load("throw", in->kinematics, NULL, sk, in->rec.t_offset, span, dt, 0,
+                              &in->kin);
+    if (rc) {
+        msyn_skeleton_destroy(sk);
+        return rc;
+    }
+    *def = (msyn_skel_throw_def){.skeleton = sk, .params = &in->ps, .W = in->W, .n_synergies = N,
+                                 .C = in->C, .target_time = in->rec.t, .target = in->rec.q,
+                                 .n_target = in->rec.n, .kinematics = &in->kin.q,
+                                 .kinematics_rate = &in->kin.qd, .dt = dt};
+    return 0;
+}
