@@ -26,6 +26,6 @@ fail=0
 printf 'time_s,m1,m2,m3,m4,m5,m6\n0,0,0,0.3,0,0,0\n0.25,0,0,0,0.4,0,0\n0.5,0.1,0.1,0.1,0.1,0.1,0.1\n' > "$dir/a.csv"
 vg demo "$msyn" demo --out "$dir/demo"
 vg simulate "$msyn" simulate --model arm --excitations "$dir/a.csv" --out "$dir/traj.csv"
-[ -s "$dir/traj.csv" ] && [ -s "$dir/demo/arm.png" ] || { echo "valgrind: outputs missing"; fail=1; }
+[ -s "$dir/traj.csv" ] && [ -s "$dir/demo/angles_adapted.png" ] || { echo "valgrind: outputs missing"; fail=1; }
 [ $fail = 0 ] && echo "valgrind: 2 passed, 0 failed" || echo "valgrind: failed"
 exit $fail
