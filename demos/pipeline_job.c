@@ -292,7 +292,8 @@ static json_object *dof_object(const double *v)
 {
     json_object *o = json_object_new_object();
     for (int j = 0; j < 3; j++)
-        json_object_object_add(o, msyn_arm_dof_short[j], json_object_new_double(v[j]));
+        json_object_object_add(o, msyn_arm_dof_short[j],
+                               isfinite(v[j]) ? json_object_new_double(v[j]) : NULL); // null: diverged
     return o;
 }
 
@@ -550,8 +551,13 @@ static void print_table(const inputs *in, const msyn_pipeline_result *res, const
            "RMSE el", "RMSE wr", "seconds");
     for (int s = 0; s < res->n_stages; s++) {
         const msyn_stage *st = &res->stage[s];
-        printf("%-11s %9.4f %9.4f %9.4f   %8.2f° %8.2f° %8.2f° %9.2f\n", st->name, st->r2[0], st->r2[1],
-               st->r2[2], st->rmse_deg[0], st->rmse_deg[1], st->rmse_deg[2], st->seconds);
+        if (!isfinite(st->r2[0]) && !isfinite(st->rmse_deg[0])) // the replay diverged
+            printf("%-11s %9s %9s %9s   %9s %9s %9s %9.2f\n", st->name, "diverged", "", "", "", "",
+                   "", st->seconds);
+        else
+            printf("%-11s %9.4f %9.4f %9.4f   %8.2f° %8.2f° %8.2f° %9.2f\n", st->name, st->r2[0],
+                   st->r2[1], st->r2[2], st->rmse_deg[0], st->rmse_deg[1], st->rmse_deg[2],
+                   st->seconds);
     }
     if (res->n_stages == 3)
         printf("C(t) correlation adapted vs extracted: %.3f; total %.2f s\n", res->c_correlation,

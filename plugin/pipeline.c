@@ -115,10 +115,12 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     // raw replay: default parameters, extracted synergies (paper §3.2)
     if (!rc) {
         t0 = now();
+        // a raw replay that diverges is a result (the paper's activation mode with the
+        // default muscles does), not an error: its scores are NaN, calibration goes on
         if (msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[0].q))
-            rc = msyn_fail(err, n, MSYN_EDIVERGED, "raw replay diverged: check the parameters");
-        else
-            score(&res->stage[0], "raw", in->target, T, now() - t0), res->n_stages = 1;
+            for (int i = 0; i < 3 * T; i++)
+                res->stage[0].q[i] = NAN;
+        score(&res->stage[0], "raw", in->target, T, now() - t0), res->n_stages = 1;
     }
     // calibration (eq. 12)
     if (!rc) {
