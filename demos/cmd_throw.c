@@ -244,8 +244,8 @@ int msyn_cmd_throw(int argc, char **argv)
         fprintf(stderr, "msyn throw: --release-time is adapted with --target-distance; give one\n");
         return MSYN_EXIT_BAD_INPUT;
     }
-    if (release != -1 && !(release >= 0 && release <= 1.5)) {
-        fprintf(stderr, "msyn throw: --release-time must be in [0, 1.5] s (the throw)\n");
+    if (release != -1 && !(release >= 0 && release <= 60)) {
+        fprintf(stderr, "msyn throw: --release-time must be in [0, 60] s (within the throw)\n");
         return MSYN_EXIT_BAD_INPUT;
     }
     char err[512];
@@ -262,10 +262,22 @@ int msyn_cmd_throw(int argc, char **argv)
         rc = msyn_skel_throw_init_twin(&s, err, sizeof err);
     }
     if (rc) {
-        fprintf(stderr, "msyn throw: %s\n", err);
+        if (given) // the model is the user's: say which files made it
+            fprintf(stderr, "msyn throw: %s (%s, %s, %s)\n", err, source.params, source.synergies,
+                    source.coeffs);
+        else
+            fprintf(stderr, "msyn throw: %s\n", err);
         msyn_throw_input_free(&source);
         return rc == MSYN_EINVAL || (given && rc == MSYN_EDIVERGED) ? MSYN_EXIT_BAD_INPUT
                                                                     : MSYN_EXIT_INTERNAL;
+    }
+    double t_end = s.target_time[s.n_target - 1];
+    if (release > t_end) {
+        fprintf(stderr, "msyn throw: --release-time %g s is after the throw's end (%g s)\n", release,
+                t_end);
+        msyn_skel_throw_free(&s);
+        msyn_throw_input_free(&source);
+        return MSYN_EXIT_BAD_INPUT;
     }
     s.ball_def.restitution = restitution;
     s.ball_def.friction = friction;

@@ -352,9 +352,13 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
                 a[k] = in->q[3 * k + j] * 180 / M_PI, b[k] = res->stage[s].q[3 * k + j] * 180 / M_PI;
             ser[2 * j] = (msyn_series){"recorded", x, a, n, 0, 7};
             ser[2 * j + 1] = (msyn_series){"simulated", x, b, n, 1, j};
-            snprintf(title[j], sizeof title[j], "%s flexion, %s: r2 = %.3f, RMSE %.2f deg",
-                     msyn_arm_dof_short[j], res->stage[s].name, res->stage[s].r2[j],
-                     res->stage[s].rmse_deg[j]);
+            if (isfinite(res->stage[s].rmse_deg[j]))
+                snprintf(title[j], sizeof title[j], "%s flexion, %s: r2 = %.3f, RMSE %.2f deg",
+                         msyn_arm_dof_short[j], res->stage[s].name, res->stage[s].r2[j],
+                         res->stage[s].rmse_deg[j]);
+            else
+                snprintf(title[j], sizeof title[j], "%s flexion, %s: the replay diverged",
+                         msyn_arm_dof_short[j], res->stage[s].name);
             p[j] = (msyn_panel){title[j], "time (s)", "angle (deg)", ser + 2 * j, 2};
         }
         char name[64];

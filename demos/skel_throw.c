@@ -124,9 +124,7 @@ static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *
 
 int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err, size_t n)
 {
-    msyn_twin tw = s->tw; // kept: msyn_skel_throw_init_twin made it (else zero)
     memset(s, 0, sizeof *s);
-    s->tw = tw;
     s->sk = def->skeleton;
     int nt = def->n_target, N = def->n_synergies;
     if (!s->sk || !def->params || !def->W || !def->C || !def->target_time || !def->target) {
@@ -146,7 +144,11 @@ int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, cha
     s->target = malloc(sizeof(double) * 3 * (size_t)nt);
     s->C0 = malloc(sizeof(double) * (size_t)nt * N);
     s->C = malloc(sizeof(double) * (size_t)nt * N);
-    if (!s->target_time || !s->target || !s->C0 || !s->C || s->hand < 0) {
+    if (s->hand < 0) {
+        msyn_skel_throw_free(s);
+        return msyn_fail(err, n, MSYN_EINVAL, "throw: the skeleton has no body r_hand");
+    }
+    if (!s->target_time || !s->target || !s->C0 || !s->C) {
         msyn_skel_throw_free(s);
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     }
@@ -229,43 +231,47 @@ int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t n)
 {
     memset(s, 0, sizeof *s);
     msyn_twin_def td = msyn_default_twin_def();
-    int rc = msyn_twin_make(&td, &s->tw, err, n);
-    if (rc)
+    msyn_twin tw;
+    int rc = msyn_twin_make(&td, &tw, err, n);
+    if (rc) {
+        msyn_twin_free(&tw);
         return rc;
-    int nt = s->tw.n_target, N = MSYN_TWIN_SYNERGIES;
+    }
+    int nt = tw.n_target, N = MSYN_TWIN_SYNERGIES;
     double *time = malloc(sizeof(double) * (size_t)nt), *C = malloc(sizeof(double) * (size_t)nt * N);
     double W[MSYN_ST_MUSCLES * MSYN_TWIN_SYNERGIES];
-    msyn_signal kin = {.n_samples = nt, .n_channels = s->tw.n_dof, .time = time,
-                       .value = s->tw.kinematics};
+    msyn_signal kin = {.n_samples = nt, .n_channels = tw.n_dof, .time = time, .value = tw.kinematics};
     msyn_skel_throw_def def = {.skeleton = msyn_skeleton_create_default(1.86, 72.0, 0, err, n),
-                               .params = &s->tw.truth, .W = W, .n_synergies = N, .C = C,
-                               .target_time = time, .target = s->tw.target_clean, .n_target = nt,
+                               .params = &tw.truth, .W = W, .n_synergies = N, .C = C,
+                               .target_time = time, .target = tw.target_clean, .n_target = nt,
                                .kinematics = &kin, .dt = 2e-3};
     if (!time || !C || !def.skeleton) {
-        free(time), free(C);
-        msyn_skel_throw_free(s);
+        rc = def.skeleton ? msyn_fail(err, n, MSYN_ENOMEM, "out of memory") : MSYN_EINVAL;
         if (def.skeleton)
             msyn_skeleton_destroy(def.skeleton);
-        return def.skeleton ? msyn_fail(err, n, MSYN_ENOMEM, "out of memory") : MSYN_EINVAL;
+    } else {
+        for (int k = 0; k < nt; k++) {
+            time[k] = k / td.target_rate;
+            for (int j = 0; j < N; j++)
+                C[k * N + j] = msyn_twin_coeff(&tw, j, (double)k / (nt - 1));
+        }
+        // W of the six model muscles: the rows of their recorded channels
+        for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
+            int row = 0;
+            while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
+                row++;
+            for (int j = 0; j < N; j++)
+                W[i * N + j] = tw.W[row * N + j];
+        }
+        rc = msyn_skel_throw_init(s, &def, err, n); // the skeleton is the throw's, even on failure
     }
-    for (int k = 0; k < nt; k++) {
-        time[k] = k / td.target_rate;
-        for (int j = 0; j < N; j++)
-            C[k * N + j] = msyn_twin_coeff(&s->tw, j, (double)k / (nt - 1));
-    }
-    // W of the six model muscles: the rows of their recorded channels
-    for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
-        int row = 0;
-        while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
-            row++;
-        for (int j = 0; j < N; j++)
-            W[i * N + j] = s->tw.W[row * N + j];
-    }
-    rc = msyn_skel_throw_init(s, &def, err, n); // keeps s->tw
-    if (!rc) { // the kinematics from now on: the throw's own copy of the times
+    if (!rc) { // the twin and the kinematics (on the throw's own copy of the times) stay
+        s->tw = tw;
         s->kin = kin;
         s->kin.time = s->target_time;
         s->sim.def.kinematics = &s->kin;
+    } else {
+        msyn_twin_free(&tw);
     }
     free(time), free(C);
     return rc;

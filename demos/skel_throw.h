@@ -35,7 +35,7 @@ typedef struct msyn_skel_throw_def {
 
 /// A prepared skeleton throw (owned pieces; free with msyn_skel_throw_free).
 typedef struct msyn_skel_throw {
-    msyn_twin tw;             ///< the twin, when the throw is its own (else zero)
+    msyn_twin tw;             ///< the twin, when the throw is its own (init_twin; else zero)
     msyn_skeleton *sk;
     msyn_param_set ps;
     msyn_model *model;
@@ -73,7 +73,8 @@ typedef struct msyn_skel_throw_result {
 /// Make the model and the throw; find the throw direction (where the recorded
 /// throw's ball lands) and the origin (the pelvis at the start). 0 or a
 /// negative code with a message (MSYN_EINVAL: bad definition; MSYN_EDIVERGED:
-/// the recorded throw diverges or lands nowhere ahead).
+/// the recorded throw diverges or lands nowhere ahead). The skeleton is the
+/// throw's from here on, also on failure (then freed).
 int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err,
                          size_t err_len);
 /// The recorded twin's throw (seed 1) with its hidden truth: P* (Thelen curves,

@@ -40,14 +40,28 @@ int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *
         rc = bad(err);
     } else if (msyn_flexion_read(in->recorded, 0.0, -1.0, &in->rec, err, sizeof err)) {
         rc = bad(err);
-    } else if (set.n_samples != in->rec.n ||
+    } else if (fabs(in->rec.period / dt - lround(in->rec.period / dt)) > 1e-6 * (in->rec.period / dt) ||
+               lround(in->rec.period / dt) < 1) {
+        snprintf(err, sizeof err, "%s: the sampling period %g s is not a whole number of %g s "
+                 "simulation steps", in->recorded, in->rec.period, dt);
+        rc = bad(err);
+    } else if (set.n_samples != in->rec.n || fabs(set.time[0]) > 1e-9 ||
                fabs(set.time[1] - set.time[0] - in->rec.period) > 1e-6 * in->rec.period) {
-        snprintf(err, sizeof err, "%s: %d samples every %g s, but the recorded throw %s has %d every "
-                 "%g s (give the target the coefficients were adapted to)", in->coeffs,
-                 set.n_samples, set.time[1] - set.time[0], in->recorded, in->rec.n, in->rec.period);
+        snprintf(err, sizeof err, "%s: %d samples every %g s from %g s, but the recorded throw %s "
+                 "has %d every %g s from 0 (give the target the coefficients were adapted to)",
+                 in->coeffs, set.n_samples, set.time[1] - set.time[0], set.time[0], in->recorded,
+                 in->rec.n, in->rec.period);
         rc = bad(err);
     } else if (msyn_param_set_read(in->params, &in->ps, err, sizeof err)) {
         rc = bad(err);
+    } else {
+        int ok = in->ps.n_muscles == MSYN_ST_MUSCLES;
+        for (int i = 0; ok && i < MSYN_ST_MUSCLES; i++)
+            ok = strcmp(in->ps.names[i], model[i]) == 0;
+        if (!ok) {
+            snprintf(err, sizeof err, "%s: the arm has six muscles m1..m6, in that order", in->params);
+            rc = bad(err);
+        }
     }
     if (!rc) {
         in->n_syn = N;

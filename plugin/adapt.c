@@ -124,13 +124,12 @@ static double levenberg_marquardt(interval *iv, double *c, int max_evals, double
     int N = iv->model->n_synergies, cap = residual_capacity(iv->opt, N);
     double *r = iv->r, *r_try = r + cap, *J = r_try + cap; // J: cap x N, column-major
     double H[32 * 32], b[32], lo[32], hi[32], d[32], c_try[32];
-    int m = residuals(iv, c, r);
+    int evals0 = iv->evals, m = residuals(iv, c, r), fresh_jacobian = 0;
     if (m < 0)
         return 1e6;
     double f = 0.0, mu = -1.0;
     for (int i = 0; i < m; i++)
         f += r[i] * r[i];
-    int evals0 = iv->evals, fresh_jacobian = 0;
     while (iv->evals - evals0 + N + 1 <= max_evals) {
         if (!fresh_jacobian) {
             for (int j = 0; j < N; j++) {
@@ -138,7 +137,7 @@ static double levenberg_marquardt(interval *iv, double *c, int max_evals, double
                 memcpy(c_try, c, sizeof(double) * (size_t)N);
                 c_try[j] += h;
                 if (residuals(iv, c_try, r_try) != m)
-                    return f; // diverged beside c: keep c
+                    return 1e6; // diverged beside c: no Jacobian, let the caller search
                 for (int i = 0; i < m; i++)
                     J[j * cap + i] = (r_try[i] - r[i]) / h;
             }
@@ -202,6 +201,13 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         return msyn_fail(err, n, MSYN_EINVAL, "adapt: %d synergies (1..32)", N);
     if (opt->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT && !opt->squared)
         return msyn_fail(err, n, MSYN_EINVAL, "adapt: Levenberg-Marquardt needs squared errors");
+    if (opt->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT && opt->max_evals < N + 2)
+        return msyn_fail(err, n, MSYN_EINVAL, "adapt: Levenberg-Marquardt needs max_evals >= %d "
+                         "(a Jacobian and a step)", N + 2);
+    if (!(opt->w_rate >= 0.0 && opt->w_init >= 0.0 && opt->w_effort >= 0.0 && opt->w_smooth >= 0.0))
+        return msyn_fail(err, n, MSYN_EINVAL, "adapt: weights must be >= 0 (w_rate %g, w_init %g, "
+                         "w_effort %g, w_smooth %g)", opt->w_rate, opt->w_init, opt->w_effort,
+                         opt->w_smooth);
     double lo[32], hi[32], x[32];
     for (int i = 0; i < N; i++)
         lo[i] = 0.0, hi[i] = 1.0;
@@ -235,11 +241,13 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         for (int i = 0; i < N; i++)
             x[i] = fmin(1.0, fmax(0.0, start[i]));
         msyn_throw_sim_save(sim, state);
-        double f;
+        double f = 1e6;
         nlopt_result r = NLOPT_SUCCESS;
         if (opt->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT)
             f = levenberg_marquardt(&iv, x, opt->max_evals, opt->xtol_abs);
-        else
+        // BOBYQA searches where LM cannot: its own choice, or where the
+        // horizon diverges at or beside the start
+        if (opt->solver != MSYN_SOLVER_LEVENBERG_MARQUARDT || !(f < 1e6))
             r = nlopt_optimize(o, x, &f);
         if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) {
             rc = msyn_fail(err, n, MSYN_EOPTIM, "adapt: NLopt failed (%d) at interval %d", (int)r, k);

@@ -161,12 +161,31 @@ static void levenberg_marquardt_needs_squared_errors(void **state)
     assert_non_null(strstr(err, "squared"));
 }
 
+static void bad_options_are_refused(void **state)
+{
+    rig *r = *state;
+    double C[T * N];
+    msyn_adapt_result res;
+    char err[256] = "";
+    msyn_adapt_options o = options(MSYN_SOLVER_LEVENBERG_MARQUARDT);
+    o.w_init = -1.0; // sqrt of a negative weight would make every cost NaN
+    assert_int_equal(msyn_adapt(&r->sim, r->model, r->st, r->C_true, C, &o, &res, err, sizeof err),
+                     MSYN_EINVAL);
+    assert_non_null(strstr(err, "weights must be >= 0"));
+    o = options(MSYN_SOLVER_LEVENBERG_MARQUARDT);
+    o.max_evals = N + 1; // a Jacobian but no step
+    assert_int_equal(msyn_adapt(&r->sim, r->model, r->st, r->C_true, C, &o, &res, err, sizeof err),
+                     MSYN_EINVAL);
+    assert_non_null(strstr(err, "max_evals"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(both_solvers_find_the_known_coefficients),
         cmocka_unit_test(restoring_gives_the_same_bytes),
         cmocka_unit_test(levenberg_marquardt_needs_squared_errors),
+        cmocka_unit_test(bad_options_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -138,6 +138,34 @@ static void another_seed(void **s)
     json_object_put(r);
 }
 
+// The paper's adaptation (activations, no dynamics): its raw replay diverges
+// on the twin, which is reported (null r2) while calibration and adaptation go on.
+static void paper_mode_goes_on_past_a_diverging_replay(void **s)
+{
+    (void)s;
+    char args[800], path[400];
+    const char *twin = "models/data/twin";
+    snprintf(args, sizeof args, "pipeline --target %s/target.csv --emg %s/emg.csv --kinematics "
+             "%s/kinematics.csv --adapt paper --out %s/paper", twin, twin, twin, test_dir);
+    assert_int_equal(run(args), 0);
+    snprintf(path, sizeof path, "%s/paper/report.json", test_dir);
+    json_object *r = json_object_from_file(path);
+    assert_non_null(r);
+    json_object *stages, *raw, *r2, *v;
+    assert_true(json_object_object_get_ex(r, "stages", &stages));
+    raw = json_object_array_get_idx(stages, 0);
+    assert_true(json_object_object_get_ex(raw, "r2", &r2));
+    assert_true(json_object_object_get_ex(r2, "shoulder", &v));
+    assert_null(v); // diverged
+    for (int j = 0; j < 3; j++) {
+        static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
+        double ad = stage_r2(r, 2, dofs[j]);
+        print_message("paper mode %-8s adapted r2 %.4f\n", dofs[j], ad);
+        assert_true(ad > stage_r2(r, 1, dofs[j])); // adaptation still improves on calibration
+    }
+    json_object_put(r);
+}
+
 static void put(const char *name, const char *text)
 {
     char path[400];
@@ -230,6 +258,7 @@ static int setup(void **s)
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(bad_input), cmocka_unit_test(demo_on_the_twin),
-                                       cmocka_unit_test(another_seed)};
+                                       cmocka_unit_test(another_seed),
+                                       cmocka_unit_test(paper_mode_goes_on_past_a_diverging_replay)};
     return cmocka_run_group_tests(tests, setup, test_dir_teardown);
 }

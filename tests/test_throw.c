@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "param_file.h"
 #include "skel_throw.h"
 #include "throw_frames.h"
 
@@ -149,6 +150,28 @@ static void calibrated_model_hits_4m(void **s)
                   json_object_get_double(v));
     assert_true(e < 0.1);
     json_object_put(o);
+    // the same parameters with m1 and m2 swapped would pair them with the wrong W rows: refused
+    msyn_param_set ps, sw = {.activation = {0}};
+    char err[512];
+    snprintf(p, sizeof p, "%s/demo/params_calibrated.json", dir);
+    assert_int_equal(msyn_param_set_read(p, &ps, err, sizeof err), 0);
+    sw.activation = ps.activation;
+    for (int i = 0; i < ps.n_muscles; i++) {
+        int k = i < 2 ? 1 - i : i;
+        assert_int_equal(msyn_param_set_add(&sw, &ps.muscles[k], ps.joints[k]), 0);
+    }
+    snprintf(p, sizeof p, "%s/swapped.json", dir);
+    assert_int_equal(msyn_param_set_write(p, &sw, err, sizeof err), 0);
+    assert_int_equal(run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                         "--params $D/swapped.json --out $D/bad"), 2);
+    snprintf(p, sizeof p, "%s/err.txt", dir);
+    FILE *fp = fopen(p, "r");
+    char text[1024] = "";
+    assert_non_null(fp);
+    assert_true(fread(text, 1, sizeof text - 1, fp) > 0);
+    fclose(fp);
+    assert_non_null(strstr(text, "swapped.json: the arm has six muscles m1..m6, in that order"));
+    assert_false(exists("bad"));
 }
 
 // The GIF alone: one frame per sample shown for the time to the next one; an
