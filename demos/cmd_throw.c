@@ -253,7 +253,7 @@ int msyn_cmd_throw(int argc, char **argv)
     msyn_skel_throw_def def;
     int rc;
     if (given) {
-        if ((rc = msyn_throw_input_load(&source, 0.002, &def))) {
+        if ((rc = msyn_throw_input_load(&source, MSYN_ST_DT, &def))) {
             msyn_throw_input_free(&source);
             return rc;
         }

@@ -522,9 +522,10 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     json_object_object_add(a, "solver", json_object_new_string(
         ao->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT ? "Levenberg-Marquardt" : "NLopt LN_BOBYQA"));
     json_object *hz = json_object_new_array();
+    int h = ao->horizon > 1 ? ao->horizon : 1;
     for (int j = 0; j < 3; j++) // intervals each DOF's error counts over
-        json_object_array_add(hz, json_object_new_int(ao->dof_horizon[j] > 0 ? ao->dof_horizon[j]
-                                                                              : ao->horizon));
+        json_object_array_add(hz, json_object_new_int(ao->dof_horizon[j] > 0 && ao->dof_horizon[j] < h
+                                                          ? ao->dof_horizon[j] : h));
     json_object_object_add(a, "horizon_intervals", hz);
     json_object_object_add(a, "filter", json_object_new_boolean(ao->filter));
     json_object_object_add(a, "w_rate", json_object_new_double(ao->w_rate));

@@ -244,7 +244,7 @@ int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t n)
     msyn_skel_throw_def def = {.skeleton = msyn_skeleton_create_default(1.86, 72.0, 0, err, n),
                                .params = &tw.truth, .W = W, .n_synergies = N, .C = C,
                                .target_time = time, .target = tw.target_clean, .n_target = nt,
-                               .kinematics = &kin, .dt = 2e-3};
+                               .kinematics = &kin, .dt = MSYN_ST_DT};
     if (!time || !C || !def.skeleton) {
         rc = def.skeleton ? msyn_fail(err, n, MSYN_ENOMEM, "out of memory") : MSYN_EINVAL;
         if (def.skeleton)

@@ -18,6 +18,9 @@
 
 enum { MSYN_ST_NMAX = 8, MSYN_ST_MUSCLES = 6 };
 
+/// The throws' simulation step (s): the pipeline's default, 500 Hz.
+#define MSYN_ST_DT 0.002
+
 /// What a throw is made of. Arrays are copied; the skeleton passes to the
 /// throw (freed with it); the kinematics are borrowed and must outlive it.
 typedef struct msyn_skel_throw_def {

@@ -234,12 +234,9 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         iv.c_init = ci;
         iv.c_prev = k ? C_out + (size_t)(k - 1) * (size_t)N : ci;
         iv.k = k;
-        // start from the earlier answer for this interval, or the previous interval's
-        // (C_init for the first), kept inside the box
-        const double *start = opt->warm_start ? C_out + (size_t)k * (size_t)N
-                              : k ? C_out + (size_t)(k - 1) * (size_t)N : ci;
+        // start from the previous interval's answer (or C_init), kept inside the box
         for (int i = 0; i < N; i++)
-            x[i] = fmin(1.0, fmax(0.0, start[i]));
+            x[i] = fmin(1.0, fmax(0.0, k ? C_out[(size_t)(k - 1) * (size_t)N + (size_t)i] : ci[i]));
         msyn_throw_sim_save(sim, state);
         double f = 1e6;
         nlopt_result r = NLOPT_SUCCESS;

@@ -36,7 +36,6 @@ typedef struct msyn_adapt_options {
     int squared;           ///< sum squared errors (in rad^2 / rad) instead of absolute ones
     int max_evals;         ///< per interval
     double xtol_abs;       ///< stop when c moves by less
-    int warm_start;        ///< C_out holds an earlier answer: start each interval's search there
     int filter;            ///< apply eqs. 14-17 afterwards (the paper)
     double tau_ne, tau_act; ///< filter time constants (s)
     /// Called after each interval with its index, count and the interval's cost.

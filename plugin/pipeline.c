@@ -63,11 +63,6 @@ static int muscle_dofs(const msyn_pipeline_input *in, int *dof, char *err, size_
     return 0;
 }
 
-static void store_params(msyn_muscle_def *d, const msyn_mt_params *p)
-{
-    d->f0 = p->f0, d->l_rest = p->l_rest, d->moment_arm = p->moment_arm, d->q_rest = p->q_rest;
-}
-
 int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options *opt,
                       msyn_pipeline_result *res, char *err, size_t n)
 {
@@ -127,6 +122,11 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         t0 = now();
         if (!opt->calibrate_off)
             rc = msyn_calibrate(&sim, model, st, in->C_init, dof, &co, &res->calib, err, n);
+        for (int i = 0; !rc && i < M; i++) { // the calibrated numbers, back into the file form
+            msyn_muscle_def *d = &res->calibrated.muscles[i];
+            d->f0 = model->params[i].f0, d->l_rest = model->params[i].l_rest;
+            d->moment_arm = model->params[i].moment_arm, d->q_rest = model->params[i].q_rest;
+        }
         if (!rc && msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[1].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "calibrated replay diverged");
         if (!rc)
@@ -139,8 +139,6 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         if (!opt->adapt_off)
             rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &opt->adapt, &res->adapt,
                             err, n);
-        for (int i = 0; !rc && i < M; i++) // the parameters C_adapted is for, in file form
-            store_params(&res->calibrated.muscles[i], &model->params[i]);
         if (!rc && msyn_throw_sim_run(&sim, model, st, res->C_adapted, mode, res->stage[2].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapted replay diverged");
         if (!rc) {
