@@ -12,14 +12,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "test_dir.h"
+#include "test_cli.h"
 #include "arm_muscles.h"
 #include "bench_arm.h"
 #include "csv_table.h"
 #include "musculotendon.h"
 #include "param_file.h"
-
-static const char *msyn;
 
 static const char *path(const char *name)
 {
@@ -35,27 +33,6 @@ static void put(const char *name, const char *text)
     FILE *fp = fopen(path(name), "w");
     fputs(text, fp);
     fclose(fp);
-}
-
-// Run msyn with args; stderr to test_dir/err.txt. Returns the exit status.
-static int run(const char *args)
-{
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "%s %s 2> %s/err.txt > /dev/null", msyn, args, test_dir);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static int err_has(const char *text)
-{
-    FILE *fp = fopen(path("err.txt"), "r");
-    char buf[4096] = "";
-    size_t n = fread(buf, 1, sizeof buf - 1, fp);
-    buf[n] = '\0';
-    fclose(fp);
-    if (!strstr(buf, text))
-        print_error("stderr was: %s\n", buf);
-    return strstr(buf, text) != NULL;
 }
 
 static double elbow_balance(const msyn_param_set *ps, double a3, double q)
@@ -74,8 +51,8 @@ static void constant_flexor_settles(void **s)
 {
     (void)s;
     put("a.csv", "time_s,m1,m2,m3,m4,m5,m6\n0,0,0,0.25,0,0,0\n");
-    assert_int_equal(run("simulate --model arm --lock shoulder,wrist --activations "
-                         "$D/a.csv --duration 15 --rate 10 --out $D/traj.csv"),
+    assert_int_equal(test_cli_run("simulate --model arm --lock shoulder,wrist --activations "
+                                  "$D/a.csv --duration 15 --rate 10 --out $D/traj.csv"),
                      0);
     msyn_table t;
     char err[256];
@@ -110,8 +87,8 @@ static void synergies_and_params(void **s)
     // W maps two synergies onto the six muscles (extra row ignored); C drives them
     put("W.csv", "muscle,s1,s2\nm1,0.2,0\nm2,0,0.2\nm3,0.5,0\nm4,0,0.5\nm5,0.1,0\nm6,0,0.1\nPecC,1,1\n");
     put("C.csv", "time_s,c1,c2\n0,0.2,0.1\n1,0.4,0.2\n");
-    assert_int_equal(run("simulate --model arm --synergies $D/W.csv --coeffs $D/C.csv --q0 20,30,0 "
-                         "--out $D/syn.csv"),
+    assert_int_equal(test_cli_run("simulate --model arm --synergies $D/W.csv --coeffs $D/C.csv --q0 20,30,0 "
+                                  "--out $D/syn.csv"),
                      0);
     msyn_table t;
     char err[256];
@@ -128,8 +105,8 @@ static void synergies_and_params(void **s)
     ps.muscles[2].f0 = 100.0;
     assert_int_equal(msyn_param_set_write(path("p.json"), &ps, err, sizeof err), 0);
     put("a.csv", "time_s,m1,m2,m3,m4,m5,m6\n0,0,0,1,0,0,0\n");
-    assert_int_equal(run("simulate --model arm --params $D/p.json --activations $D/a.csv "
-                         "--duration 0 --out $D/p.csv"),
+    assert_int_equal(test_cli_run("simulate --model arm --params $D/p.json --activations $D/a.csv "
+                                  "--duration 0 --out $D/p.csv"),
                      0);
     assert_int_equal(msyn_table_read(path("p.csv"), 0, &t, err, sizeof err), 0);
     c = msyn_table_column(&t, "m3_force_N");
@@ -147,9 +124,9 @@ static void skeleton_model(void **s)
     // every other DOF follows the twin's recorded throw; the held elbow stays put,
     // the free shoulder and wrist move under gravity, tonic activity and the trunk
     put("a.csv", "time_s,m1,m2,m3,m4,m5,m6\n0,0.1,0.05,0.2,0.05,0.05,0.05\n");
-    assert_int_equal(run("simulate --model skeleton --activations $D/a.csv --kinematics "
-                         "models/data/twin/kinematics.csv --q0 0,40,0 --lock elbow --duration 1.5 "
-                         "--out $D/sk.csv"),
+    assert_int_equal(test_cli_run("simulate --model skeleton --activations $D/a.csv --kinematics "
+                                  "models/data/twin/kinematics.csv --q0 0,40,0 --lock elbow --duration 1.5 "
+                                  "--out $D/sk.csv"),
                      0);
     msyn_table t;
     char err[256];
@@ -163,10 +140,10 @@ static void skeleton_model(void **s)
     }
     assert_true(moved > 1.0);
     msyn_table_free(&t);
-    assert_int_equal(run("simulate --model skeleton --activations $D/a.csv --kinematics "
-                         "models/data/twin/kinematics.csv --duration 9 --out $D/sk2.csv"),
+    assert_int_equal(test_cli_run("simulate --model skeleton --activations $D/a.csv --kinematics "
+                                  "models/data/twin/kinematics.csv --duration 9 --out $D/sk2.csv"),
                      2);
-    assert_true(err_has("kinematics.csv: its times 0..1.5 s do not cover 0..9 s"));
+    assert_true(test_cli_stderr_has("kinematics.csv: its times 0..1.5 s do not cover 0..9 s"));
 }
 
 static void bad_input(void **s)
@@ -201,23 +178,16 @@ static void bad_input(void **s)
         char args[1024];
         snprintf(args, sizeof args, "simulate --model arm %s --out $D/bad.csv", cases[i].args);
         unlink(path("bad.csv"));
-        int st = run(args);
-        if (st != 2 || !err_has(cases[i].message))
+        int st = test_cli_run(args);
+        if (st != 2 || !test_cli_stderr_has(cases[i].message))
             fail_msg("case %zu (%s): status %d", i, cases[i].args, st);
         assert_int_equal(access(path("bad.csv"), F_OK), -1); // nothing written
     }
-    assert_int_equal(run("simulate --activations $D/good.csv --out $D/x.csv"), 2);
-    assert_true(err_has("--model is required"));
-    assert_int_equal(run("simulate --help"), 0);
+    assert_int_equal(test_cli_run("simulate --activations $D/good.csv --out $D/x.csv"), 2);
+    assert_true(test_cli_stderr_has("--model is required"));
+    assert_int_equal(test_cli_run("simulate --help"), 0);
 }
 
-static int setup(void **s)
-{
-    msyn = getenv("MSYN") ? getenv("MSYN") : "build/msyn";
-    if (test_dir_setup(s))
-        return -1;
-    return setenv("D", test_dir, 1);
-}
 
 int main(void)
 {
@@ -225,5 +195,5 @@ int main(void)
                                        cmocka_unit_test(synergies_and_params),
                                        cmocka_unit_test(skeleton_model),
                                        cmocka_unit_test(bad_input)};
-    return cmocka_run_group_tests(tests, setup, test_dir_teardown);
+    return cmocka_run_group_tests(tests, test_cli_setup, test_dir_teardown);
 }

@@ -7,7 +7,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "test_dir.h"
+#include "test_cli.h"
 #include <json.h>
 #include <math.h>
 #include <stdio.h>
@@ -15,29 +15,6 @@
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-static const char *msyn;
-
-static int run(const char *args)
-{
-    char cmd[16384];
-    snprintf(cmd, sizeof cmd, "%s %s > %s/out.txt 2> %s/err.txt", msyn, args, test_dir, test_dir);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static int err_has(const char *text)
-{
-    char path[300], buf[8192] = "";
-    snprintf(path, sizeof path, "%s/err.txt", test_dir);
-    FILE *fp = fopen(path, "r");
-    size_t n = fread(buf, 1, sizeof buf - 1, fp);
-    buf[n] = '\0';
-    fclose(fp);
-    if (!strstr(buf, text))
-        print_error("stderr: %s\n", buf);
-    return strstr(buf, text) != NULL;
-}
 
 static double stage_r2(json_object *report, int stage, const char *dof)
 {
@@ -72,7 +49,7 @@ static void demo_on_the_twin(void **s)
     (void)s;
     char args[600], path[400];
     snprintf(args, sizeof args, "demo --out %s/a", test_dir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(test_cli_run(args), 0);
     snprintf(path, sizeof path, "%s/a/report.json", test_dir);
     json_object *r = json_object_from_file(path);
     assert_non_null(r);
@@ -101,7 +78,7 @@ static void demo_on_the_twin(void **s)
     }
     // deterministic: the same report bytes (timings aside) and the same trajectories
     snprintf(args, sizeof args, "demo --out %s/b", test_dir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(test_cli_run(args), 0);
     char pa[400], pb[400];
     snprintf(pa, sizeof pa, "%s/a/report.json", test_dir);
     snprintf(pb, sizeof pb, "%s/b/report.json", test_dir);
@@ -122,9 +99,9 @@ static void another_seed(void **s)
     (void)s;
     char args[600], path[400];
     snprintf(args, sizeof args, "twin --seed 2 --out %s/twin2", test_dir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(test_cli_run(args), 0);
     snprintf(args, sizeof args, "demo --data %s/twin2 --out %s/c", test_dir, test_dir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(test_cli_run(args), 0);
     snprintf(path, sizeof path, "%s/c/report.json", test_dir);
     json_object *r = json_object_from_file(path);
     assert_non_null(r);
@@ -147,7 +124,7 @@ static void paper_mode_goes_on_past_a_diverging_replay(void **s)
     const char *twin = "models/data/twin";
     snprintf(args, sizeof args, "pipeline --target %s/target.csv --emg %s/emg.csv --kinematics "
              "%s/kinematics.csv --adapt paper --out %s/paper", twin, twin, twin, test_dir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(test_cli_run(args), 0);
     snprintf(path, sizeof path, "%s/paper/report.json", test_dir);
     json_object *r = json_object_from_file(path);
     assert_non_null(r);
@@ -240,8 +217,8 @@ static void bad_input(void **s)
         char args[8192], out[400];
         snprintf(out, sizeof out, "%s/bad%d", test_dir, i);
         snprintf(args, sizeof args, "pipeline %s --out %s", cases[i].args, out);
-        int st = run(args);
-        if (st != 2 || !err_has(cases[i].message))
+        int st = test_cli_run(args);
+        if (st != 2 || !test_cli_stderr_has(cases[i].message))
             fail_msg("case %d: status %d (%s)", i, st, cases[i].message);
         char report[500];
         snprintf(report, sizeof report, "%s/report.json", out);
@@ -249,16 +226,11 @@ static void bad_input(void **s)
     }
 }
 
-static int setup(void **s)
-{
-    msyn = getenv("MSYN") ? getenv("MSYN") : "build/msyn";
-    return test_dir_setup(s);
-}
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(bad_input), cmocka_unit_test(demo_on_the_twin),
                                        cmocka_unit_test(another_seed),
                                        cmocka_unit_test(paper_mode_goes_on_past_a_diverging_replay)};
-    return cmocka_run_group_tests(tests, setup, test_dir_teardown);
+    return cmocka_run_group_tests(tests, test_cli_setup, test_dir_teardown);
 }

@@ -19,25 +19,15 @@
 #include <unistd.h>
 
 #include "param_file.h"
+#include "test_cli.h"
 #include "skel_throw.h"
 #include "throw_frames.h"
-
-static char dir[] = "/tmp/msyn_throw_XXXXXX";
-static const char *msyn;
-
-static int run(const char *args)
-{
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "%s %s 2> %s/err.txt > %s/out.txt", msyn, args, dir, dir);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
 static int exists(const char *name)
 {
     char p[512];
     struct stat sb;
-    snprintf(p, sizeof p, "%s/%s", dir, name);
+    snprintf(p, sizeof p, "%s/%s", test_dir, name);
     return stat(p, &sb) == 0;
 }
 
@@ -45,7 +35,7 @@ static int exists(const char *name)
 static int count_names(const char *sub, const char *part)
 {
     char p[512];
-    snprintf(p, sizeof p, "%s/%s", dir, sub);
+    snprintf(p, sizeof p, "%s/%s", test_dir, sub);
     DIR *d = opendir(p);
     int n = 0;
     for (struct dirent *e; d && (e = readdir(d));)
@@ -103,9 +93,9 @@ static void recorded_throw_releases_once(void **s)
 static void adapted_throw_hits_2m(void **s)
 {
     (void)s;
-    assert_int_equal(run("throw --from-twin --target-distance 2 --frames --out $D/t2"), 0);
+    assert_int_equal(test_cli_run("throw --from-twin --target-distance 2 --frames --out $D/t2"), 0);
     char p[512];
-    snprintf(p, sizeof p, "%s/t2/report.json", dir);
+    snprintf(p, sizeof p, "%s/t2/report.json", test_dir);
     json_object *o = json_object_from_file(p), *v, *t;
     assert_non_null(o);
     assert_true(json_object_object_get_ex(o, "landing_error_m", &v));
@@ -123,7 +113,7 @@ static void adapted_throw_hits_2m(void **s)
                 exists("t2/strip.png") && exists("t2/frames/frame_000.png"));
     // the same frames as an animated GIF, and no temporary left behind
     int delay[1], n_png = count_names("t2/frames", ".png");
-    snprintf(p, sizeof p, "%s/t2/throw.gif", dir);
+    snprintf(p, sizeof p, "%s/t2/throw.gif", test_dir);
     print_message("throw.gif: %d frames, %d PNG frames\n", gif_frames(p, delay, 1), n_png);
     assert_true(n_png > 1);
     assert_int_equal(gif_frames(p, delay, 1), n_png);
@@ -134,11 +124,11 @@ static void adapted_throw_hits_2m(void **s)
 static void calibrated_model_hits_4m(void **s)
 {
     (void)s;
-    assert_int_equal(run("demo --out $D/demo"), 0);
-    assert_int_equal(run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
-                         "--params $D/demo/params_calibrated.json --target-distance 4 --out $D/t4"), 0);
+    assert_int_equal(test_cli_run("demo --out $D/demo"), 0);
+    assert_int_equal(test_cli_run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                                  "--params $D/demo/params_calibrated.json --target-distance 4 --out $D/t4"), 0);
     char p[512];
-    snprintf(p, sizeof p, "%s/t4/report.json", dir);
+    snprintf(p, sizeof p, "%s/t4/report.json", test_dir);
     json_object *o = json_object_from_file(p), *v;
     assert_non_null(o);
     assert_true(json_object_object_get_ex(o, "model", &v));
@@ -153,24 +143,18 @@ static void calibrated_model_hits_4m(void **s)
     // the same parameters with m1 and m2 swapped would pair them with the wrong W rows: refused
     msyn_param_set ps, sw = {.activation = {0}};
     char err[512];
-    snprintf(p, sizeof p, "%s/demo/params_calibrated.json", dir);
+    snprintf(p, sizeof p, "%s/demo/params_calibrated.json", test_dir);
     assert_int_equal(msyn_param_set_read(p, &ps, err, sizeof err), 0);
     sw.activation = ps.activation;
     for (int i = 0; i < ps.n_muscles; i++) {
         int k = i < 2 ? 1 - i : i;
         assert_int_equal(msyn_param_set_add(&sw, &ps.muscles[k], ps.joints[k]), 0);
     }
-    snprintf(p, sizeof p, "%s/swapped.json", dir);
+    snprintf(p, sizeof p, "%s/swapped.json", test_dir);
     assert_int_equal(msyn_param_set_write(p, &sw, err, sizeof err), 0);
-    assert_int_equal(run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
-                         "--params $D/swapped.json --out $D/bad"), 2);
-    snprintf(p, sizeof p, "%s/err.txt", dir);
-    FILE *fp = fopen(p, "r");
-    char text[1024] = "";
-    assert_non_null(fp);
-    assert_true(fread(text, 1, sizeof text - 1, fp) > 0);
-    fclose(fp);
-    assert_non_null(strstr(text, "swapped.json: the arm has six muscles m1..m6, in that order"));
+    assert_int_equal(test_cli_run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                                  "--params $D/swapped.json --out $D/bad"), 2);
+    assert_true(test_cli_stderr_has("swapped.json: the arm has six muscles m1..m6, in that order"));
     assert_false(exists("bad"));
 }
 
@@ -186,13 +170,13 @@ static void frames_gif(void **s)
         f.time[k] = t[k], f.ball[k][0] = f.ball[k][1] = NAN;
     char p[512], err[4200];
     int delay[3];
-    snprintf(p, sizeof p, "%s/only.gif", dir);
+    snprintf(p, sizeof p, "%s/only.gif", test_dir);
     assert_int_equal(msyn_frames_write(&f, NULL, 1, NULL, p, "t", err, sizeof err), 0);
     assert_int_equal(gif_frames(p, delay, 3), 3);
     assert_int_equal(delay[0], 1);
     assert_int_equal(delay[1], 2);
     assert_int_equal(delay[2], 2);
-    snprintf(p, sizeof p, "%s/none/x.gif", dir);
+    snprintf(p, sizeof p, "%s/none/x.gif", test_dir);
     assert_int_equal(msyn_frames_write(&f, NULL, 1, NULL, p, "t", err, sizeof err), MSYN_EIO);
     assert_non_null(strstr(err, p));
     assert_false(exists("none"));
@@ -218,30 +202,12 @@ static void bad_input(void **s)
                            "throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
                            "--params $D/demo/W.csv --out $D/bad"};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        int rc = run(cases[i]);
+        int rc = test_cli_run(cases[i]);
         if (rc != 2)
             print_error("'%s' exited %d\n", cases[i], rc);
         assert_int_equal(rc, 2);
         assert_false(exists("bad"));
     }
-}
-
-static int setup(void **s)
-{
-    (void)s;
-    msyn = getenv("MSYN");
-    if (!msyn || !mkdtemp(dir))
-        return -1;
-    setenv("D", dir, 1); // the twin reads models/data: run from the repository
-    return 0;
-}
-
-static int teardown(void **s)
-{
-    (void)s;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
 }
 
 int main(void)
@@ -253,5 +219,5 @@ int main(void)
         cmocka_unit_test(calibrated_model_hits_4m), // makes $D/demo for bad_input
         cmocka_unit_test(bad_input),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_cli_setup, test_dir_teardown);
 }
