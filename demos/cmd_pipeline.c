@@ -13,6 +13,7 @@ static void help(FILE *fp)
             "                     --synergies W.csv --coeffs C.csv) [--kinematics K.csv | --bvh F.bvh]\n"
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
             "                     [--params P.json] [--synergy-count N] [--hold-arm] [--dt S]\n"
+            "                     [--dof-weights balanced|equal]\n"
             "                     --out DIR [--report FILE.json]\n\n"
             "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
             "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
@@ -39,6 +40,9 @@ static void help(FILE *fp)
             "                      Levenberg-Marquardt per interval (default); dynamics: without\n"
             "                      penalties; paper: activations, absolute errors one interval\n"
             "                      ahead, BOBYQA, then the discrete activation filter (eqs. 14-17)\n"
+            "  --dof-weights balanced  each DOF's squared error weighed by mean SD / its SD\n"
+            "                      (toward r2's 1 / SD^2) in calibration and adaptation\n"
+            "                      (default; with --adapt paper: equal); equal: plain errors (rad)\n"
             "  --params P.json     initial muscle parameters (default: the six defaults)\n"
             "  --dt S              simulation step (default 0.002 s; must divide the target's period)\n"
             "  --out DIR           report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv,\n"
@@ -50,7 +54,8 @@ static void help(FILE *fp)
 int msyn_cmd_pipeline(int argc, char **argv)
 {
     msyn_job job = msyn_default_job("pipeline");
-    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT };
+    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS };
+    const char *weights = NULL;
     static const struct option opts[] = {
         {"target", required_argument, 0, 't'},     {"emg", required_argument, 0, 'e'},
         {"channels", required_argument, 0, O_CHANNELS}, {"synergies", required_argument, 0, 'w'},
@@ -60,7 +65,7 @@ int msyn_cmd_pipeline(int argc, char **argv)
         {"adapt", required_argument, 0, O_ADAPT},  {"params", required_argument, 0, 'p'},
         {"synergy-count", required_argument, 0, O_COUNT}, {"out", required_argument, 0, 'o'},
         {"report", required_argument, 0, 'r'},     {"hold-arm", no_argument, 0, O_HOLD},
-        {"dt", required_argument, 0, O_DT},
+        {"dt", required_argument, 0, O_DT},        {"dof-weights", required_argument, 0, O_WEIGHTS},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
@@ -78,6 +83,14 @@ int msyn_cmd_pipeline(int argc, char **argv)
         case 'o': job.out = optarg; break;
         case 'r': job.report = optarg; break;
         case O_HOLD: job.hold_arm = 1; break;
+        case O_WEIGHTS:
+            if (strcmp(optarg, "balanced") && strcmp(optarg, "equal")) {
+                fprintf(stderr, "msyn pipeline: --dof-weights: '%s' is not balanced or equal\n",
+                        optarg);
+                return MSYN_EXIT_BAD_INPUT;
+            }
+            weights = optarg;
+            break;
         case 'f':
             if (msyn_cli_double("pipeline", "from", optarg, &job.from))
                 return MSYN_EXIT_BAD_INPUT;
@@ -143,5 +156,7 @@ int msyn_cmd_pipeline(int argc, char **argv)
                 optind < argc ? argv[optind] : "");
         return MSYN_EXIT_BAD_INPUT;
     }
+    if (weights) // after --adapt, which sets the paper's equal weights
+        job.options.balance_dofs = !strcmp(weights, "balanced");
     return msyn_job_run(&job);
 }

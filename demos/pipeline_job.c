@@ -38,8 +38,9 @@ int msyn_job_set_adapt(msyn_job *job, const char *name)
     } else if (!strcmp(name, "dynamics")) {
         job->options.adapt = d.adapt;
         job->options.adapt.w_init = job->options.adapt.w_effort = 0.0;
-    } else if (!strcmp(name, "paper")) {
+    } else if (!strcmp(name, "paper")) { // and the paper's plain sums of errors
         job->options.adapt = msyn_default_adapt_options();
+        job->options.balance_dofs = 0;
     } else {
         return -1;
     }
@@ -514,6 +515,12 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     json_object_object_add(c, "evaluations", json_object_new_int(res->calib.evals));
     json_object_object_add(c, "cost_initial_rad2", json_object_new_double(res->calib.cost_initial));
     json_object_object_add(c, "cost_final_rad2", json_object_new_double(res->calib.cost_final));
+    json_object *cw = json_object_new_array(), *aw = json_object_new_array();
+    for (int j = 0; j < 3; j++) {
+        json_object_array_add(cw, json_object_new_double(res->dof_weight[j] * res->dof_weight[j]));
+        json_object_array_add(aw, json_object_new_double(res->dof_weight[j]));
+    }
+    json_object_object_add(c, "dof_weights", cw);
     json_object_object_add(r, "calibration", c);
     json_object *a = json_object_new_object();
     const msyn_adapt_options *ao = &job->options.adapt;
@@ -527,6 +534,7 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
         json_object_array_add(hz, json_object_new_int(ao->dof_horizon[j] > 0 && ao->dof_horizon[j] < h
                                                           ? ao->dof_horizon[j] : h));
     json_object_object_add(a, "horizon_intervals", hz);
+    json_object_object_add(a, "dof_weights", aw);
     json_object_object_add(a, "filter", json_object_new_boolean(ao->filter));
     json_object_object_add(a, "w_rate", json_object_new_double(ao->w_rate));
     json_object_object_add(a, "w_init", json_object_new_double(ao->w_init));

@@ -10,7 +10,7 @@ msyn_adapt_options msyn_default_adapt_options(void)
 {
     return (msyn_adapt_options){.input = MSYN_INPUT_ACTIVATION, .w_rate = 0.0, .w_init = 0.0,
                                 .w_effort = 0.0, .horizon = 1, .max_evals = 200, .xtol_abs = 1e-4, .filter = 1,
-                                .tau_ne = 0.001, .tau_act = 0.05};
+                                .tau_ne = 0.001, .tau_act = 0.05, .dof_weight = {1, 1, 1}};
 }
 
 typedef struct interval {
@@ -37,11 +37,12 @@ static int tracking_residuals(const interval *iv, int k, const double *q, double
         int h = iv->opt->dof_horizon[i];
         if (!iv->sim->muscle_driven[i] || (h > 0 && k - iv->k >= h))
             continue;
-        r[m++] = q[i] - goal[i];
+        double w = iv->opt->dof_weight[i];
+        r[m++] = w * (q[i] - goal[i]);
         if (iv->opt->w_rate > 0.0) { // the target's rate at the interval's end (central)
             double qd_goal = (d->target[3 * k2 + i] - d->target[3 * k0 + i]) / ((k2 - k0) * iv->period);
             double qd = dJointGetHingeAngleRate(d->skeleton->dof_joint[d->flexion_dof[i]]);
-            r[m++] = iv->opt->w_rate * iv->period * (qd - qd_goal);
+            r[m++] = w * iv->opt->w_rate * iv->period * (qd - qd_goal);
         }
     }
     return m;
@@ -208,6 +209,10 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         return msyn_fail(err, n, MSYN_EINVAL, "adapt: weights must be >= 0 (w_rate %g, w_init %g, "
                          "w_effort %g, w_smooth %g)", opt->w_rate, opt->w_init, opt->w_effort,
                          opt->w_smooth);
+    for (int j = 0; j < 3; j++)
+        if (!(opt->dof_weight[j] >= 0.0 && isfinite(opt->dof_weight[j])))
+            return msyn_fail(err, n, MSYN_EINVAL, "adapt: dof_weight[%d] = %g must be finite "
+                             "and >= 0", j, opt->dof_weight[j]);
     double lo[32], hi[32], x[32];
     for (int i = 0; i < N; i++)
         lo[i] = 0.0, hi[i] = 1.0;

@@ -33,6 +33,7 @@ typedef struct msyn_adapt_options {
     double w_smooth;       ///< weight of ||c - c_previous||^2 (the previous interval's choice)
     int horizon;           ///< intervals looked ahead (1: the paper's one-step form)
     int dof_horizon[3];    ///< per DOF, the intervals its error counts over (0: all of horizon)
+    double dof_weight[3];  ///< per DOF, the factor on its angle and rate errors (1, 1, 1)
     int squared;           ///< sum squared errors (in rad^2 / rad) instead of absolute ones
     int max_evals;         ///< per interval
     double xtol_abs;       ///< stop when c moves by less

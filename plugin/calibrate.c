@@ -13,11 +13,12 @@ msyn_calibrate_options msyn_default_calibrate_options(void)
     return (msyn_calibrate_options){.mode = MSYN_CALIBRATE_JOINT, .f0_range = {0.25, 4.0},
                                     .r_range = {0.5, 2.0}, .q_rest_span = M_PI / 2,
                                     .max_evals = 1500, .xtol_rel = 1e-4, .torque_fit_evals = 4000,
-                                    .input = MSYN_INPUT_ACTIVATION};
+                                    .input = MSYN_INPUT_ACTIVATION, .dof_weight = {1, 1, 1}};
 }
 
 double msyn_throw_cost(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
-                       const double *C, msyn_input_mode mode, const int driven[3], double *q_out)
+                       const double *C, msyn_input_mode mode, const double weight[3],
+                       double *q_out)
 {
     if (msyn_throw_sim_run(sim, model, state, C, mode, q_out))
         return 1e6; // diverged: far worse than any finite throw (errors are in rad)
@@ -25,9 +26,9 @@ double msyn_throw_cost(msyn_throw_sim *sim, const msyn_model *model, msyn_state 
     const double *qd = sim->def.target;
     for (int k = 0; k < sim->def.n_target; k++)
         for (int j = 0; j < 3; j++)
-            if (driven[j]) {
+            if (weight[j] != 0.0) {
                 double e = q_out[3 * k + j] - qd[3 * k + j];
-                cost += e * e;
+                cost += weight[j] * e * e;
             }
     return isfinite(cost) ? cost : 1e6;
 }
@@ -40,6 +41,7 @@ typedef struct problem {
     const double *C;
     const msyn_calibrate_options *opt;
     int driven[3];
+    double weight[3];          // dof_weight where driven, else 0
     int n_muscles, muscle[16]; // model indices
     int n_dofs, dof[3];
     msyn_mt_params init[16];   // initial parameters of those muscles
@@ -99,7 +101,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
     (void)grad;
     problem *p = data;
     apply(p, x);
-    double c = msyn_throw_cost(p->sim, p->model, p->state, p->C, p->opt->input, p->driven, p->q_out);
+    double c = msyn_throw_cost(p->sim, p->model, p->state, p->C, p->opt->input, p->weight, p->q_out);
     p->evals++;
     if (c < p->best)
         p->best = c;
@@ -244,12 +246,16 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
     memset(res, 0, sizeof *res);
     if (model->n_muscles > 16)
         return msyn_fail(err, n, MSYN_EINVAL, "calibrate: at most 16 muscles");
+    for (int j = 0; j < 3; j++)
+        if (!(opt->dof_weight[j] >= 0.0 && isfinite(opt->dof_weight[j])))
+            return msyn_fail(err, n, MSYN_EINVAL, "calibrate: dof_weight[%d] = %g must be "
+                             "finite and >= 0", j, opt->dof_weight[j]);
     double *q_out = malloc(sizeof(double) * 3 * (size_t)sim->def.n_target);
     if (!q_out)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     const int all[3] = {1, 1, 1};
     msyn_throw_sim_set_driven(sim, all);
-    res->cost_initial = msyn_throw_cost(sim, model, state, C, opt->input, all, q_out);
+    res->cost_initial = msyn_throw_cost(sim, model, state, C, opt->input, opt->dof_weight, q_out);
     fit_data fit = {0};
     int rc = opt->torque_fit_evals > 0 ? make_fit(&fit, sim, model, C, opt->input) : 0;
     if (rc) {
@@ -260,8 +266,10 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
     for (int round = 0; round < rounds && !rc; round++) {
         problem p = {.sim = sim, .model = model, .state = state, .C = C, .opt = opt,
                      .muscle_dof = muscle_dof, .q_out = q_out, .best = INFINITY};
-        for (int j = 0; j < 3; j++)
+        for (int j = 0; j < 3; j++) {
             p.driven[j] = opt->mode == MSYN_CALIBRATE_JOINT || j == round;
+            p.weight[j] = p.driven[j] ? opt->dof_weight[j] : 0.0;
+        }
         for (int i = 0; i < model->n_muscles; i++)
             if (p.driven[muscle_dof[i]]) {
                 p.init[p.n_muscles] = model->params[i];
@@ -295,7 +303,7 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
     }
     free_fit(&fit);
     msyn_throw_sim_set_driven(sim, all);
-    res->cost_final = msyn_throw_cost(sim, model, state, C, opt->input, all, q_out);
+    res->cost_final = msyn_throw_cost(sim, model, state, C, opt->input, opt->dof_weight, q_out);
     free(q_out);
     return rc;
 }

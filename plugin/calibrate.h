@@ -30,6 +30,7 @@ typedef struct msyn_calibrate_options {
     int torque_fit_evals;  ///< inverse-dynamics fit first (see msyn_calibrate), 0 = off
     double xtol_rel;       ///< stop when a step changes every scaled variable by less
     msyn_input_mode input; ///< how W C drives the muscles
+    double dof_weight[3];  ///< factor on each DOF's squared error (1, 1, 1: plain rad^2)
     /// Called after each evaluation with the DOF (-1 joint), count and best cost.
     void (*progress)(void *ctx, int dof, int evals, double best);
     void *progress_ctx;
@@ -38,7 +39,7 @@ typedef struct msyn_calibrate_options {
 /// Outcome.
 typedef struct msyn_calibrate_result {
     int evals;
-    double cost_initial, cost_final; ///< sum of squared errors (rad^2)
+    double cost_initial, cost_final; ///< sum of weighted squared errors (rad^2)
     int nlopt_status;                ///< NLopt's return code of the last optimisation
 } msyn_calibrate_result;
 
@@ -51,8 +52,10 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
                    const int *muscle_dof, const msyn_calibrate_options *opt,
                    msyn_calibrate_result *res, char *err, size_t err_len);
 
-/// Sum of squared flexion errors of one whole-throw run over the driven DOF (mask).
+/// Sum of squared flexion errors of one whole-throw run, each DOF's times
+/// weight[j] (0: not counted).
 double msyn_throw_cost(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
-                       const double *C, msyn_input_mode mode, const int driven[3], double *q_out);
+                       const double *C, msyn_input_mode mode, const double weight[3],
+                       double *q_out);
 
 #endif

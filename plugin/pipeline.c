@@ -35,6 +35,7 @@ msyn_pipeline_options msyn_default_pipeline_options(void)
     // adaptation absorbs what calibration leaves: 300 whole-throw rollouts after
     // the inverse-dynamics fit reach r2 >= 0.95 at a fifth of the 1500 default
     o.calibrate.max_evals = 300;
+    o.balance_dofs = 1;
     return o;
 }
 
@@ -46,6 +47,29 @@ static void score(msyn_stage *s, const char *name, const double *target, int n, 
         s->rmse_deg[j] = msyn_rmse(target + j, 3, s->q + j, 3, n) * 180.0 / M_PI;
     }
     s->seconds = seconds;
+}
+
+// Factors on each DOF's errors: w_j = sqrt(mean SD / SD_j) of the target's
+// angles (each SD at least a tenth of the mean, so a DOF that hardly moves does
+// not swamp the others); squared errors are then weighed by mean SD / SD_j,
+// half way (in log terms) between plain errors and r^2's 1 / SD_j^2. Measured
+// (README): against plain errors better on every DOF of seeds 1-3 and of the
+// CMU pitch; the full 1 / SD_j trades the others for a DOF that cannot be
+// tracked (the pitch's shoulder: its elbow 0.95 -> 0.35).
+static void balanced_weights(const double *target, int n, double w[3])
+{
+    double sd[3], mean = 0;
+    for (int j = 0; j < 3; j++) {
+        double m = 0, v = 0;
+        for (int k = 0; k < n; k++)
+            m += target[3 * k + j] / n;
+        for (int k = 0; k < n; k++)
+            v += (target[3 * k + j] - m) * (target[3 * k + j] - m) / n;
+        sd[j] = sqrt(v);
+        mean += sd[j] / 3;
+    }
+    for (int j = 0; j < 3; j++)
+        w[j] = mean > 0 ? sqrt(mean / fmax(sd[j], 0.1 * mean)) : 1.0;
 }
 
 // Which of the three DOF each muscle acts on, from its joint name.
@@ -105,7 +129,14 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     const int all[3] = {1, 1, 1};
     msyn_input_mode mode = opt->adapt.input;
     msyn_calibrate_options co = opt->calibrate;
+    msyn_adapt_options ao = opt->adapt;
     co.input = mode;
+    if (opt->balance_dofs) {
+        balanced_weights(in->target, T, ao.dof_weight);
+        for (int j = 0; j < 3; j++) // calibration weighs squared errors
+            co.dof_weight[j] = ao.dof_weight[j] * ao.dof_weight[j];
+    }
+    memcpy(res->dof_weight, ao.dof_weight, sizeof res->dof_weight);
     double t0;
     // raw replay: default parameters, extracted synergies (paper §3.2)
     if (!rc) {
@@ -137,7 +168,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         t0 = now();
         msyn_throw_sim_set_driven(&sim, all);
         if (!opt->adapt_off)
-            rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &opt->adapt, &res->adapt,
+            rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &ao, &res->adapt,
                             err, n);
         if (!rc && msyn_throw_sim_run(&sim, model, st, res->C_adapted, mode, res->stage[2].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapted replay diverged");

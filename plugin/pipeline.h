@@ -39,6 +39,11 @@ typedef struct msyn_pipeline_options {
     msyn_calibrate_options calibrate;
     msyn_adapt_options adapt;
     int calibrate_off, adapt_off;  ///< skip a stage
+    /// Weigh each DOF's squared error by mean SD / SD_j of the target's angles
+    /// (toward r^2's 1 / SD_j^2) in both calibration and adaptation: a DOF that
+    /// moves little is not traded for one that moves much. 0: the stages' own
+    /// dof_weight, as given.
+    int balance_dofs;
 } msyn_pipeline_options;
 
 /// One stage's outcome.
@@ -59,6 +64,7 @@ typedef struct msyn_pipeline_result {
     double c_correlation;          ///< Pearson correlation of C_adapted with C_init
     msyn_calibrate_result calib;
     msyn_adapt_result adapt;
+    double dof_weight[3];          ///< the adaptation's factors on each DOF's errors (squared in calibration)
     double total_seconds;
 } msyn_pipeline_result;
 

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "adapt.h"
+#include "calibrate.h"
 #include "arm_muscles.h"
 #include "skeleton_table.h"
 
@@ -179,6 +180,66 @@ static void bad_options_are_refused(void **state)
     assert_non_null(strstr(err, "max_evals"));
 }
 
+// The whole-throw cost is each DOF's sum of squared errors times its weight.
+static void throw_cost_weighs_each_dof(void **state)
+{
+    rig *r = *state;
+    double C0[T * N], q[3 * T], per[3] = {0, 0, 0};
+    for (int i = 0; i < T * N; i++)
+        C0[i] = r->C_true[i] + (i % 2 ? 0.1 : -0.1);
+    for (int j = 0; j < 3; j++) {
+        double unit[3] = {0, 0, 0};
+        unit[j] = 1;
+        per[j] = msyn_throw_cost(&r->sim, r->model, r->st, C0, MSYN_INPUT_ACTIVATION, unit, q);
+        double by_hand = 0;
+        for (int k = 0; k < T; k++)
+            by_hand += (q[3 * k + j] - r->target[3 * k + j]) * (q[3 * k + j] - r->target[3 * k + j]);
+        assert_true(fabs(per[j] - by_hand) <= 1e-12 * by_hand);
+        assert_true(per[j] > 0);
+    }
+    const double w[3] = {2, 3, 5};
+    double all = msyn_throw_cost(&r->sim, r->model, r->st, C0, MSYN_INPUT_ACTIVATION, w, q);
+    assert_true(fabs(all - (2 * per[0] + 3 * per[1] + 5 * per[2])) <= 1e-12 * all);
+}
+
+// RMSE (deg) of DOF j after adapting from C* - 0.1 with a penalty that keeps C
+// away from C* (so the DOF compete) and the given weights.
+static double adapted_rmse(rig *r, const double w[3], int j)
+{
+    double C0[T * N], C[T * N], q[3 * T];
+    for (int i = 0; i < T * N; i++)
+        C0[i] = fmax(0.0, r->C_true[i] - 0.1);
+    msyn_adapt_options o = options(MSYN_SOLVER_LEVENBERG_MARQUARDT);
+    o.w_init = 0.05;
+    memcpy(o.dof_weight, w, sizeof o.dof_weight);
+    msyn_adapt_result res;
+    char err[256];
+    assert_int_equal(msyn_adapt(&r->sim, r->model, r->st, C0, C, &o, &res, err, sizeof err), 0);
+    assert_int_equal(msyn_throw_sim_run(&r->sim, r->model, r->st, C, MSYN_INPUT_ACTIVATION, q), 0);
+    double s = 0;
+    for (int k = 0; k < T; k++)
+        s += pow(q[3 * k + j] - r->target[3 * k + j], 2) / T;
+    return sqrt(s) * 180.0 / M_PI;
+}
+
+static void a_heavier_dof_is_tracked_closer(void **state)
+{
+    rig *r = *state;
+    const double equal[3] = {1, 1, 1}, elbow[3] = {1, 10, 1};
+    double e_equal = adapted_rmse(r, equal, 1), e_elbow = adapted_rmse(r, elbow, 1);
+    print_message("elbow RMSE: %.3f deg with equal weights, %.3f deg weighted x10\n", e_equal,
+                  e_elbow);
+    assert_true(e_elbow < 0.5 * e_equal);
+    double C[T * N];
+    msyn_adapt_result res;
+    char err[256] = "";
+    msyn_adapt_options o = options(MSYN_SOLVER_LEVENBERG_MARQUARDT);
+    o.dof_weight[2] = -1;
+    assert_int_equal(msyn_adapt(&r->sim, r->model, r->st, r->C_true, C, &o, &res, err, sizeof err),
+                     MSYN_EINVAL);
+    assert_non_null(strstr(err, "dof_weight[2]"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -186,6 +247,8 @@ int main(void)
         cmocka_unit_test(restoring_gives_the_same_bytes),
         cmocka_unit_test(levenberg_marquardt_needs_squared_errors),
         cmocka_unit_test(bad_options_are_refused),
+        cmocka_unit_test(throw_cost_weighs_each_dof),
+        cmocka_unit_test(a_heavier_dof_is_tracked_closer),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
