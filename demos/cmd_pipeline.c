@@ -13,7 +13,7 @@ static void help(FILE *fp)
             "                     --synergies W.csv --coeffs C.csv) [--kinematics K.csv | --bvh F.bvh]\n"
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
             "                     [--params P.json] [--synergy-count N] [--hold-arm] [--dt S]\n"
-            "                     [--dof-weights balanced|equal]\n"
+            "                     [--dof-weights balanced|equal] [--passes N]\n"
             "                     --out DIR [--report FILE.json]\n\n"
             "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
             "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
@@ -43,6 +43,9 @@ static void help(FILE *fp)
             "  --dof-weights balanced  each DOF's squared error weighed by mean SD / its SD\n"
             "                      (toward r2's 1 / SD^2) in calibration and adaptation\n"
             "                      (default; with --adapt paper: equal); equal: plain errors (rad)\n"
+            "  --passes N          calibration + adaptation passes (default 2): each further one\n"
+            "                      calibrates again on the adapted C(t) and adapts again from the\n"
+            "                      extracted C, kept only if the whole throw tracks better\n"
             "  --params P.json     initial muscle parameters (default: the six defaults)\n"
             "  --dt S              simulation step (default 0.002 s; must divide the target's period)\n"
             "  --out DIR           report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv,\n"
@@ -54,8 +57,9 @@ static void help(FILE *fp)
 int msyn_cmd_pipeline(int argc, char **argv)
 {
     msyn_job job = msyn_default_job("pipeline");
-    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS };
+    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES };
     const char *weights = NULL;
+    int passes = 0;
     static const struct option opts[] = {
         {"target", required_argument, 0, 't'},     {"emg", required_argument, 0, 'e'},
         {"channels", required_argument, 0, O_CHANNELS}, {"synergies", required_argument, 0, 'w'},
@@ -66,6 +70,7 @@ int msyn_cmd_pipeline(int argc, char **argv)
         {"synergy-count", required_argument, 0, O_COUNT}, {"out", required_argument, 0, 'o'},
         {"report", required_argument, 0, 'r'},     {"hold-arm", no_argument, 0, O_HOLD},
         {"dt", required_argument, 0, O_DT},        {"dof-weights", required_argument, 0, O_WEIGHTS},
+        {"passes", required_argument, 0, O_PASSES},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
@@ -106,6 +111,11 @@ int msyn_cmd_pipeline(int argc, char **argv)
                 fprintf(stderr, "msyn pipeline: --dt: %g s is not in (0, 0.01]\n", job.dt);
                 return MSYN_EXIT_BAD_INPUT;
             }
+            break;
+        case O_PASSES:
+            if (msyn_cli_int("pipeline", "passes", optarg, 1, MSYN_PIPELINE_MAX_PASSES, &v))
+                return MSYN_EXIT_BAD_INPUT;
+            passes = (int)v;
             break;
         case O_COUNT:
             if (msyn_cli_int("pipeline", "synergy-count", optarg, 1, 32, &v))
@@ -156,7 +166,9 @@ int msyn_cmd_pipeline(int argc, char **argv)
                 optind < argc ? argv[optind] : "");
         return MSYN_EXIT_BAD_INPUT;
     }
-    if (weights) // after --adapt, which sets the paper's equal weights
+    if (weights) // after --adapt, which sets the paper's equal weights and one pass
         job.options.balance_dofs = !strcmp(weights, "balanced");
+    if (passes)
+        job.options.passes = passes;
     return msyn_job_run(&job);
 }

@@ -33,14 +33,17 @@ msyn_job msyn_default_job(const char *cmd)
 int msyn_job_set_adapt(msyn_job *job, const char *name)
 {
     msyn_pipeline_options d = msyn_default_pipeline_options();
+    job->options.balance_dofs = d.balance_dofs;
+    job->options.passes = d.passes;
     if (!strcmp(name, "penalised")) {
         job->options.adapt = d.adapt;
     } else if (!strcmp(name, "dynamics")) {
         job->options.adapt = d.adapt;
         job->options.adapt.w_init = job->options.adapt.w_effort = 0.0;
-    } else if (!strcmp(name, "paper")) { // and the paper's plain sums of errors
+    } else if (!strcmp(name, "paper")) { // the paper's plain sums of errors, one pass
         job->options.adapt = msyn_default_adapt_options();
         job->options.balance_dofs = 0;
+        job->options.passes = 1;
     } else {
         return -1;
     }
@@ -535,6 +538,11 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
                                                           ? ao->dof_horizon[j] : h));
     json_object_object_add(a, "horizon_intervals", hz);
     json_object_object_add(a, "dof_weights", aw);
+    json_object_object_add(a, "passes", json_object_new_int(res->passes));
+    json_object *pc = json_object_new_array();
+    for (int i = 0; i < res->passes; i++)
+        json_object_array_add(pc, json_object_new_double(res->pass_cost[i]));
+    json_object_object_add(a, "pass_costs_rad2", pc);
     json_object_object_add(a, "filter", json_object_new_boolean(ao->filter));
     json_object_object_add(a, "w_rate", json_object_new_double(ao->w_rate));
     json_object_object_add(a, "w_init", json_object_new_double(ao->w_init));
@@ -573,8 +581,9 @@ static void print_table(const inputs *in, const msyn_pipeline_result *res, const
                    st->seconds);
     }
     if (res->n_stages == 3)
-        printf("C(t) correlation adapted vs extracted: %.3f; total %.2f s\n", res->c_correlation,
-               res->total_seconds);
+        printf("C(t) correlation adapted vs extracted: %.3f; calibration + adaptation passes "
+               "kept: %d of %d; total %.2f s\n", res->c_correlation, res->passes,
+               job->options.passes, res->total_seconds);
 }
 
 int msyn_job_run(const msyn_job *job)

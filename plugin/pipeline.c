@@ -36,6 +36,11 @@ msyn_pipeline_options msyn_default_pipeline_options(void)
     // the inverse-dynamics fit reach r2 >= 0.95 at a fifth of the 1500 default
     o.calibrate.max_evals = 300;
     o.balance_dofs = 1;
+    // a second pass (calibration on the adapted C, adaptation again) helps
+    // where the first calibration stopped short (seed 3: 0.949 / 0.958 / 0.994
+    // -> 0.974 / 0.973 / 0.994); a third adds little (0.977 / 0.972 / 0.995)
+    o.passes = 2;
+    o.refine_calibrate_evals = 150;
     return o;
 }
 
@@ -72,6 +77,63 @@ static void balanced_weights(const double *target, int n, double w[3])
         w[j] = mean > 0 ? sqrt(mean / fmax(sd[j], 0.1 * mean)) : 1.0;
 }
 
+// The model's calibrated numbers, back into the file form.
+static void store_params(const msyn_model *model, msyn_param_set *ps)
+{
+    for (int i = 0; i < model->n_muscles; i++) {
+        msyn_muscle_def *d = &ps->muscles[i];
+        d->f0 = model->params[i].f0, d->l_rest = model->params[i].l_rest;
+        d->moment_arm = model->params[i].moment_arm, d->q_rest = model->params[i].q_rest;
+    }
+}
+
+// Further passes (opt->passes in all): calibrate again on the adapted C(t),
+// then adapt again from the extracted C (the penalty keeps pulling toward it)
+// with those muscles. A pass is kept while it lowers the weighted whole-throw
+// error of the adapted replay; else the model and C go back to the pass before.
+static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
+                  const msyn_pipeline_input *in, const msyn_pipeline_options *opt,
+                  const msyn_calibrate_options *co, const msyn_adapt_options *ao, const int *dof,
+                  msyn_pipeline_result *res, char *err, size_t n)
+{
+    int T = in->n_target, N = in->n_synergies, M = model->n_muscles;
+    size_t c_bytes = sizeof(double) * (size_t)T * (size_t)N;
+    double *C = malloc(c_bytes), *q = malloc(sizeof(double) * 3 * (size_t)T);
+    msyn_mt_params *kept = malloc(sizeof *kept * (size_t)M);
+    if (!C || !q || !kept) {
+        free(C), free(q), free(kept);
+        return msyn_fail(err, n, MSYN_ENOMEM, "pipeline: out of memory");
+    }
+    msyn_calibrate_options cp = *co;
+    cp.torque_fit_evals = 0; // from calibrated muscles: no inverse-dynamics start needed
+    cp.max_evals = opt->refine_calibrate_evals;
+    res->pass_cost[0] = msyn_throw_cost(sim, model, st, res->C_adapted, ao->input, co->dof_weight, q);
+    res->passes = 1;
+    for (int pass = 1; pass < opt->passes && pass < MSYN_PIPELINE_MAX_PASSES; pass++) {
+        memcpy(kept, model->params, sizeof *kept * (size_t)M);
+        msyn_calibrate_result cr = {0};
+        msyn_adapt_result ar;
+        int bad = msyn_calibrate(sim, model, st, res->C_adapted, dof, &cp, &cr, err, n);
+        if (!bad)
+            bad = msyn_adapt(sim, model, st, in->C_init, C, ao, &ar, err, n);
+        res->calib.evals += cr.evals;
+        res->adapt.evals += bad ? 0 : ar.evals;
+        double cost = bad ? INFINITY : msyn_throw_cost(sim, model, st, C, ao->input, co->dof_weight, q);
+        // no better (or diverged): the pass before stands
+        if (!(cost < res->pass_cost[pass - 1])) {
+            for (int i = 0; i < M; i++)
+                msyn_model_set_params(model, i, &kept[i], NULL, 0);
+            break;
+        }
+        memcpy(res->C_adapted, C, c_bytes);
+        res->pass_cost[pass] = cost;
+        res->passes = pass + 1;
+    }
+    store_params(model, &res->calibrated);
+    free(C), free(q), free(kept);
+    return 0;
+}
+
 // Which of the three DOF each muscle acts on, from its joint name.
 static int muscle_dofs(const msyn_pipeline_input *in, int *dof, char *err, size_t n)
 {
@@ -92,7 +154,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
 {
     double t_start = now();
     memset(res, 0, sizeof *res);
-    int T = in->n_target, N = in->n_synergies, M = in->params->n_muscles;
+    int T = in->n_target, N = in->n_synergies;
     res->n_target = T;
     res->n_synergies = N;
     msyn_param_set_copy(&res->calibrated, in->params);
@@ -153,11 +215,8 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         t0 = now();
         if (!opt->calibrate_off)
             rc = msyn_calibrate(&sim, model, st, in->C_init, dof, &co, &res->calib, err, n);
-        for (int i = 0; !rc && i < M; i++) { // the calibrated numbers, back into the file form
-            msyn_muscle_def *d = &res->calibrated.muscles[i];
-            d->f0 = model->params[i].f0, d->l_rest = model->params[i].l_rest;
-            d->moment_arm = model->params[i].moment_arm, d->q_rest = model->params[i].q_rest;
-        }
+        if (!rc)
+            store_params(model, &res->calibrated);
         if (!rc && msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[1].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "calibrated replay diverged");
         if (!rc)
@@ -168,8 +227,9 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         t0 = now();
         msyn_throw_sim_set_driven(&sim, all);
         if (!opt->adapt_off)
-            rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &ao, &res->adapt,
-                            err, n);
+            rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &ao, &res->adapt, err, n);
+        if (!rc && !opt->adapt_off && !opt->calibrate_off)
+            rc = refine(&sim, model, st, in, opt, &co, &ao, dof, res, err, n);
         if (!rc && msyn_throw_sim_run(&sim, model, st, res->C_adapted, mode, res->stage[2].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapted replay diverged");
         if (!rc) {

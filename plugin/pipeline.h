@@ -13,7 +13,7 @@
 #include "param_file.h"
 #include "throw_sim.h"
 
-enum { MSYN_PIPELINE_STAGES = 3 };
+enum { MSYN_PIPELINE_STAGES = 3, MSYN_PIPELINE_MAX_PASSES = 8 };
 
 /// What to replay and with what.
 typedef struct msyn_pipeline_input {
@@ -44,6 +44,12 @@ typedef struct msyn_pipeline_options {
     /// moves little is not traded for one that moves much. 0: the stages' own
     /// dof_weight, as given.
     int balance_dofs;
+    /// Calibration + adaptation passes (1: once). Each further pass calibrates
+    /// again on the adapted C(t) (refine_calibrate_evals rollouts, from the
+    /// muscles so far) and adapts again from the extracted C with them; it is
+    /// kept while it lowers the weighted whole-throw error.
+    int passes;
+    int refine_calibrate_evals;
 } msyn_pipeline_options;
 
 /// One stage's outcome.
@@ -64,6 +70,8 @@ typedef struct msyn_pipeline_result {
     double c_correlation;          ///< Pearson correlation of C_adapted with C_init
     msyn_calibrate_result calib;
     msyn_adapt_result adapt;
+    int passes;                    ///< calibration + adaptation passes kept (>= 1)
+    double pass_cost[MSYN_PIPELINE_MAX_PASSES]; ///< weighted whole-throw error after each (rad^2)
     double dof_weight[3];          ///< the adaptation's factors on each DOF's errors (squared in calibration)
     double total_seconds;
 } msyn_pipeline_result;
