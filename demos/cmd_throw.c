@@ -39,8 +39,10 @@ static void help(FILE *fp)
             "  --target-distance D  adapt C(t) (W fixed) and the release time so the ball lands on\n"
             "                       a target D m ahead (up to 4 targets, comma separated):\n"
             "                       c_j(t) = g_j c_j(t - s_j); cost = landing error + change from\n"
-            "                       the recorded C(t) and release + effort. Reports whether each\n"
-            "                       lands within 10 cm.\n"
+            "                       the recorded C(t) and release + effort. Where that cannot reach\n"
+            "                       the target, C(t) made anew of two full-drive bursts per synergy\n"
+            "                       (global search, seeded: the same throw every run; tens of\n"
+            "                       seconds). Reports whether each lands within 10 cm.\n"
             "  --release-time S     without a target: release at S s instead of at peak speed\n"
             "  --restitution E      ball bounce, [0, 1] (default 0.5)\n"
             "  --friction MU        ball friction, >= 0 (default 0.6)\n"
@@ -52,9 +54,10 @@ static void help(FILE *fp)
             "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
 }
 
-static json_object *ball_json(const msyn_ball_report *b, double D, const double *gain,
-                              const double *shift, int n)
+static json_object *ball_json(const msyn_skel_throw_result *r, double D, int n)
 {
+    const msyn_ball_report *b = &r->report;
+    const msyn_skel_throw_change *c = &r->change;
     json_object *o = json_object_new_object();
 #define NUM(k, v) json_object_object_add(o, k, isfinite(v) ? json_object_new_double(v) : NULL)
     NUM("target_distance_m", D);
@@ -70,14 +73,33 @@ static json_object *ball_json(const msyn_ball_report *b, double D, const double 
     NUM("flight_time_s", b->landed ? b->flight_time_s : NAN);
     if (D > 0)
         json_object_object_add(o, "hit", json_object_new_boolean(b->landed && b->landing_error_m < 0.1));
-    json_object *g = json_object_new_array();
-    for (int j = 0; j < n; j++)
-        json_object_array_add(g, json_object_new_double(gain[j]));
-    json_object_object_add(o, "synergy_gains", g);
-    json_object *sh = json_object_new_array();
-    for (int j = 0; j < n; j++)
-        json_object_array_add(sh, json_object_new_double(shift[j]));
-    json_object_object_add(o, "synergy_shifts_s", sh);
+    json_object_object_add(o, "c_form", json_object_new_string(c->bursts ? "bursts" : "scaled"));
+    if (!c->bursts) {
+        json_object *g = json_object_new_array(), *sh = json_object_new_array();
+        for (int j = 0; j < n; j++) {
+            json_object_array_add(g, json_object_new_double(c->gain[j]));
+            json_object_array_add(sh, json_object_new_double(c->shift[j]));
+        }
+        json_object_object_add(o, "synergy_gains", g);
+        json_object_object_add(o, "synergy_shifts_s", sh);
+    } else { // per synergy, its bursts' [start, end] (s)
+        json_object *bs = json_object_new_array();
+        for (int j = 0; j < n; j++) {
+            json_object *bj = json_object_new_array();
+            for (int k = 0; k < MSYN_ST_BURSTS; k++)
+                if (c->burst_len[j][k] > 0) {
+                    json_object *iv = json_object_new_array();
+                    json_object_array_add(iv, json_object_new_double(c->burst_on[j][k]));
+                    json_object_array_add(iv, json_object_new_double(c->burst_on[j][k] + c->burst_len[j][k]));
+                    json_object_array_add(bj, iv);
+                }
+            json_object_array_add(bs, bj);
+        }
+        json_object_object_add(o, "synergy_bursts_s", bs);
+    }
+    NUM("c_change_rms", r->c_change_rms);
+    if (D > 0)
+        json_object_object_add(o, "throws_simulated", json_object_new_int(r->evaluations));
 #undef NUM
     return o;
 }
@@ -301,15 +323,31 @@ int msyn_cmd_throw(int argc, char **argv)
         b = &res[i].report;
         int hit = b->landed && b->landing_error_m < 0.1;
         hits += hit;
-        printf("target %.2f m: gains", D[i]);
-        for (int j = 0; j < s.n_syn; j++)
-            printf(" %.2f", res[i].gain[j]);
-        printf(", shifts (ms)");
-        for (int j = 0; j < s.n_syn; j++)
-            printf(" %.0f", 1e3 * res[i].shift[j]);
-        printf(", release %.3f s at %.2f m/s, %.1f deg; lands %.3f m ahead, %.3f m from the "
-               "centre: %s\n", b->release_time_s, b->release_speed_mps, b->release_angle_deg,
-               b->landing_distance_m, b->landing_error_m,
+        const msyn_skel_throw_change *c = &res[i].change;
+        printf("target %.2f m: ", D[i]);
+        if (c->bursts) { // C(t) made anew
+            printf("C(t) of bursts (s)");
+            for (int j = 0; j < s.n_syn; j++) {
+                printf(" c%d", j + 1);
+                int any = 0;
+                for (int k = 0; k < MSYN_ST_BURSTS; k++)
+                    if (c->burst_len[j][k] > 0)
+                        printf("%s%.2f-%.2f", any++ ? "," : " ", c->burst_on[j][k],
+                               c->burst_on[j][k] + c->burst_len[j][k]);
+                if (!any)
+                    printf(" -");
+            }
+        } else {
+            printf("gains");
+            for (int j = 0; j < s.n_syn; j++)
+                printf(" %.2f", c->gain[j]);
+            printf(", shifts (ms)");
+            for (int j = 0; j < s.n_syn; j++)
+                printf(" %.0f", 1e3 * c->shift[j]);
+        }
+        printf(" (C change %.3f RMS), release %.3f s at %.2f m/s, %.1f deg; lands %.3f m ahead, "
+               "%.3f m from the centre: %s\n", res[i].c_change_rms, b->release_time_s,
+               b->release_speed_mps, b->release_angle_deg, b->landing_distance_m, b->landing_error_m,
                hit ? "hit (within 10 cm)" : "MISSED (more than 10 cm)");
     }
     if (msyn_cli_mkdir("throw", out)) {
@@ -319,17 +357,15 @@ int msyn_cmd_throw(int argc, char **argv)
     }
     char path[4096];
     json_object *o = json_object_new_object();
-    const double ones[MSYN_ST_NMAX] = {1, 1, 1, 1, 1, 1, 1, 1}, zeros[MSYN_ST_NMAX] = {0};
     json_object_object_add(o, "model", json_object_new_string(source.synergies ? "calibrated" : "twin"));
-    json_object_object_add(o, "recorded", ball_json(&nominal.report, 0, ones, zeros, s.n_syn));
+    json_object_object_add(o, "recorded", ball_json(&nominal, 0, s.n_syn));
     json_object *arr = json_object_new_array();
     for (int i = 0; i < nt; i++)
-        json_object_array_add(arr, ball_json(&res[i].report, D[i], res[i].gain, res[i].shift, s.n_syn));
+        json_object_array_add(arr, ball_json(&res[i], D[i], s.n_syn));
     json_object_object_add(o, "targets", arr);
     json_object_object_add(o, "targets_hit", json_object_new_int(hits));
     // the first throw's fields at the top level: the target's if any, else the recorded one's
-    json_object *first = ball_json(nt ? &res[0].report : &nominal.report, nt ? D[0] : 0,
-                                   nt ? res[0].gain : ones, nt ? res[0].shift : zeros, s.n_syn);
+    json_object *first = ball_json(nt ? &res[0] : &nominal, nt ? D[0] : 0, s.n_syn);
     json_object_object_foreach(first, key, val) json_object_object_add(o, key, json_object_get(val));
     json_object_put(first);
     rc = msyn_json_write_file(report ? report : msyn_cli_path(path, sizeof path, out, "report.json"),
@@ -359,11 +395,8 @@ int msyn_cmd_throw(int argc, char **argv)
         fr.t_from = 0.5;
         s.on_sample = msyn_frames_capture;
         s.sample_ctx = &fr;
-        if (nt)
-            memcpy(s.shift, res[0].shift, sizeof s.shift);
-        rc = nt ? msyn_skel_throw_eval(&s, res[0].gain, res[0].report.release_time_s, D[0], &again)
+        rc = nt ? msyn_skel_throw_eval(&s, &res[0].change, res[0].report.release_time_s, D[0], &again)
                 : msyn_skel_throw_eval(&s, NULL, release, 0.0, &again);
-        memset(s.shift, 0, sizeof s.shift);
         s.on_sample = NULL;
         char title[128], fdir[4096], gpath[4096];
         if (nt)

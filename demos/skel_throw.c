@@ -47,8 +47,16 @@ static void add_path(msyn_skel_throw_result *r, const msyn_ball *b, double t)
     row[0] = t, row[1] = p[0], row[2] = p[1], row[3] = p[2];
 }
 
+msyn_skel_throw_change msyn_skel_throw_recorded(void)
+{
+    msyn_skel_throw_change c = {.bursts = 0};
+    for (int j = 0; j < MSYN_ST_NMAX; j++)
+        c.gain[j] = 1.0;
+    return c;
+}
+
 // Recorded coefficient j at time t (s): linear between samples, held past the ends.
-static double coeff_at(const msyn_skel_throw *s, int j, double t)
+static double recorded_at(const msyn_skel_throw *s, int j, double t)
 {
     int nt = s->n_target, N = s->n_syn;
     double period = s->target_time[1] - s->target_time[0], x = (t - s->target_time[0]) / period;
@@ -61,16 +69,36 @@ static double coeff_at(const msyn_skel_throw *s, int j, double t)
     return (1.0 - w) * s->C0[k * N + j] + w * s->C0[(k + 1) * N + j];
 }
 
-// One rollout: C from the gains, the ball created at the start pose, the throw,
-// then flight with the arm's last targets held; path sampled if r is given.
-static int rollout(msyn_skel_throw *s, const double *gain, const msyn_ball_def *bd,
+// A full-drive box from a to b (s) with 10 ms ramps: 0.5 at a and b.
+static double box(double t, double a, double b)
+{
+    return fmin(fmax((t - a) / 0.01 + 0.5, 0.0), 1.0) * fmin(fmax((b - t) / 0.01 + 0.5, 0.0), 1.0);
+}
+
+// Coefficient j at time t of C(t) changed by c.
+static double changed_at(const msyn_skel_throw *s, const msyn_skel_throw_change *c, int j, double t)
+{
+    if (!c->bursts)
+        return fmax(0.0, c->gain[j] * recorded_at(s, j, t - c->shift[j]));
+    double v = 0.0;
+    for (int b = 0; b < MSYN_ST_BURSTS; b++)
+        if (c->burst_len[j][b] > 0)
+            v = fmax(v, box(t, c->burst_on[j][b], c->burst_on[j][b] + c->burst_len[j][b]));
+    return v;
+}
+
+// One rollout: C changed by c (NULL: recorded), the ball created at the start
+// pose, the throw, then flight with the arm's last targets held; path sampled
+// if r is given.
+static int rollout(msyn_skel_throw *s, const msyn_skel_throw_change *c, const msyn_ball_def *bd,
                    msyn_skel_throw_result *r, double *peak_dir, double *peak_t)
 {
     int N = s->n_syn, nt = s->n_target;
     for (int k = 0; k < nt; k++)
         for (int j = 0; j < N; j++)
-            s->C[k * N + j] = fmax(0.0, (gain ? gain[j] : 1.0) *
-                                            coeff_at(s, j, s->target_time[k] - s->shift[j]));
+            s->C[k * N + j] = c ? changed_at(s, c, j, s->target_time[k]) : s->C0[k * N + j];
+    // pose only the kinematic bodies the arm feels, unless the whole body is watched
+    s->sk->lazy_kinematic = !s->on_sample && !s->sk->geom;
     msyn_throw_sim_reset(&s->sim, s->model, s->st, s->C, MSYN_INPUT_EXCITATION);
     char err[256];
     int rc = msyn_ball_create(&s->ball, s->sk->world, s->sk->body[s->hand], bd, err, sizeof err);
@@ -277,22 +305,26 @@ int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t n)
     return rc;
 }
 
-int msyn_skel_throw_eval(msyn_skel_throw *s, const double *gain, double release_time,
+int msyn_skel_throw_eval(msyn_skel_throw *s, const msyn_skel_throw_change *c, double release_time,
                          double target_distance, msyn_skel_throw_result *r)
 {
     msyn_ball_def bd = s->ball_def;
     bd.target_distance = target_distance;
     bd.release_time = release_time;
-    for (int j = 0; j < s->n_syn; j++)
-        r->gain[j] = gain ? gain[j] : 1.0, r->shift[j] = s->shift[j];
-    return rollout(s, gain, &bd, r, NULL, NULL);
+    r->change = c ? *c : msyn_skel_throw_recorded();
+    int rc = rollout(s, c, &bd, r, NULL, NULL);
+    double d2 = 0;
+    for (int i = 0; i < s->n_target * s->n_syn; i++)
+        d2 += (s->C[i] - s->C0[i]) * (s->C[i] - s->C0[i]);
+    r->c_change_rms = sqrt(d2 / (s->n_target * s->n_syn));
+    return rc;
 }
 
 double msyn_skel_throw_coeff(const msyn_skel_throw *s, const msyn_skel_throw_result *r, int k, int j)
 {
     if (!r)
         return s->C0[k * s->n_syn + j];
-    return fmax(0.0, r->gain[j] * coeff_at(s, j, s->target_time[k] - r->shift[j]));
+    return changed_at(s, &r->change, j, s->target_time[k]);
 }
 
 typedef struct fit_ctx {
@@ -302,42 +334,165 @@ typedef struct fit_ctx {
     int failed;
 } fit_ctx;
 
-static double cost(unsigned nx, const double *x, double *grad, void *data)
+// The trial's landing point: distance from the target centre (origin + D
+// direction), and along the direction from the origin (m).
+static double landing_error(const fit_ctx *f)
+{
+    const msyn_ball_def *bd = &f->s->ball_def;
+    const double *p = f->trial.report.landing_point;
+    return hypot(p[0] - bd->origin[0] - f->D * bd->direction[0],
+                 p[1] - bd->origin[1] - f->D * bd->direction[1]);
+}
+
+static double landing_ahead(const fit_ctx *f)
+{
+    const msyn_ball_def *bd = &f->s->ball_def;
+    const double *p = f->trial.report.landing_point;
+    return (p[0] - bd->origin[0]) * bd->direction[0] + (p[1] - bd->origin[1]) * bd->direction[1];
+}
+
+// Mean squared excitation W C of the last rollout.
+static double effort(const msyn_skel_throw *s)
+{
+    int N = s->n_syn;
+    double e = 0;
+    for (int k = 0; k < s->n_target; k++)
+        for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
+            double u = 0;
+            for (int j = 0; j < N; j++)
+                u += s->W[i * N + j] * s->C[k * N + j];
+            e += u * u;
+        }
+    return e / (s->n_target * MSYN_ST_MUSCLES);
+}
+
+// Throw the change c released at t_release: 1 if it diverged or never landed,
+// else 0 with its cost (landing error^2 / (10 cm)^2 + penalty + w_change mean
+// (C - recorded C)^2 + effort / 100) in f->trial, which becomes f->best if cheaper.
+static int trial(fit_ctx *f, const msyn_skel_throw_change *c, double t_release, double penalty,
+                 double w_change)
+{
+    if (msyn_skel_throw_eval(f->s, c, t_release, f->D, &f->trial) || !f->trial.report.landed) {
+        f->failed++;
+        return 1;
+    }
+    double e = landing_error(f), d = f->trial.c_change_rms;
+    f->trial.cost = e * e / 0.01 + penalty + w_change * d * d + 0.01 * effort(f->s);
+    if (f->trial.cost < f->best.cost)
+        f->best = f->trial;
+    return 0;
+}
+
+// Stage 1, x = gains (N), release time, shifts (N): change as a gain of 2 or a
+// shift of 50 ms cost alike, moving the release as 10 ms.
+static double scaled_cost(unsigned nx, const double *x, double *grad, void *data)
+{
+    (void)grad, (void)nx;
+    fit_ctx *f = data;
+    int N = f->s->n_syn;
+    msyn_skel_throw_change c = msyn_skel_throw_recorded();
+    double change = pow((x[N] - f->s->release0) / 0.01, 2);
+    for (int j = 0; j < N; j++) {
+        c.gain[j] = x[j], c.shift[j] = x[N + 1 + j];
+        change += (x[j] - 1) * (x[j] - 1) + pow(x[N + 1 + j] / 0.05, 2);
+    }
+    return trial(f, &c, x[N], 0.002 * change, 0.0) ? 1e6 : f->trial.cost;
+}
+
+// Stage 2, x = per synergy and burst (onset, length), then the release time:
+// the trial's cost, C(t)'s change from the recorded one as its mean square.
+static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
 {
     (void)grad;
     fit_ctx *f = data;
     int N = f->s->n_syn;
+    msyn_skel_throw_change c = msyn_skel_throw_recorded();
+    c.bursts = 1;
     for (int j = 0; j < N; j++)
-        f->s->shift[j] = x[N + 1 + j];
-    int bad = msyn_skel_throw_eval(f->s, x, x[N], f->D, &f->trial);
-    memset(f->s->shift, 0, sizeof f->s->shift);
-    if (bad || !f->trial.report.landed) {
-        f->failed++;
-        return 1e6;
-    }
-    // distance to the target centre, origin + D direction
-    const msyn_ball_def *bd = &f->s->ball_def;
-    const double *p = f->trial.report.landing_point;
-    double e = hypot(p[0] - bd->origin[0] - f->D * bd->direction[0],
-                     p[1] - bd->origin[1] - f->D * bd->direction[1]), change = 0;
-    for (int j = 0; j < N; j++) // a gain of 2 or a shift of 50 ms cost alike
-        change += (x[j] - 1) * (x[j] - 1) + pow(x[N + 1 + j] / 0.05, 2);
-    change += pow((x[N] - f->s->release0) / 0.01, 2); // as 10 ms moving the release
-    (void)nx;
-    double effort = 0; // mean squared excitation W C
-    for (int k = 0; k < f->s->n_target; k++)
-        for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
-            double u = 0;
-            for (int j = 0; j < N; j++)
-                u += f->s->W[i * N + j] * f->s->C[k * N + j];
-            effort += u * u;
+        for (int b = 0; b < MSYN_ST_BURSTS; b++) {
+            c.burst_on[j][b] = x[2 * (j * MSYN_ST_BURSTS + b)];
+            c.burst_len[j][b] = x[2 * (j * MSYN_ST_BURSTS + b) + 1];
         }
-    effort /= f->s->n_target * MSYN_ST_MUSCLES;
-    double c = e * e / 0.01 + 0.002 * change + 0.01 * effort;
-    f->trial.cost = c;
-    if (c < f->best.cost)
-        f->best = f->trial;
-    return c;
+    return trial(f, &c, x[nx - 1], 0.0, 0.01) ? 1e6 : f->trial.cost;
+}
+
+// Stage 1: BOBYQA over gains, shifts and the release time from the best of a
+// coarse grid (one gain on every synergy x release time), restarted from the
+// best so far while the error is above ~2 cm.
+static void fit_scaled(fit_ctx *f, nlopt_opt o, int nx, double *lo, double *hi)
+{
+    msyn_skel_throw *s = f->s;
+    int N = s->n_syn;
+    double x[2 * MSYN_ST_NMAX + 1], step[2 * MSYN_ST_NMAX + 1];
+    for (int j = 0; j < N; j++) {
+        x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0, step[j] = 0.2;
+        x[N + 1 + j] = 0.0, lo[N + 1 + j] = -0.15, hi[N + 1 + j] = 0.15, step[N + 1 + j] = 0.03;
+    }
+    step[N] = 0.05;
+    double best = INFINITY, g0 = 1, t0 = s->release0;
+    for (int a = 0; a < 6; a++)
+        for (int b = -5; b <= 5; b++) {
+            double xg[2 * MSYN_ST_NMAX + 1] = {0};
+            for (int j = 0; j < N; j++)
+                xg[j] = 0.75 + 0.3 * a;
+            xg[N] = s->release0 + 0.02 * b;
+            double c = scaled_cost((unsigned)nx, xg, NULL, f);
+            if (c < best)
+                best = c, g0 = xg[0], t0 = xg[N];
+        }
+    for (int j = 0; j < N; j++)
+        x[j] = g0;
+    x[N] = t0;
+    lo[N] = fmax(0.0, s->release0 - 0.3);
+    hi[N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
+    if (x[N] < lo[N] || x[N] > hi[N])
+        x[N] = 0.5 * (lo[N] + hi[N]);
+    nlopt_set_lower_bounds(o, lo);
+    nlopt_set_upper_bounds(o, hi);
+    nlopt_set_min_objective(o, scaled_cost, f);
+    nlopt_set_xtol_rel(o, 1e-4);
+    nlopt_set_initial_step(o, step);
+    nlopt_set_stopval(o, 0.05); // within about 2 cm: enough
+    nlopt_set_maxeval(o, 150);
+    double fx;
+    for (int round = 0; round < 3; round++) {
+        nlopt_optimize(o, x, &fx);
+        if (f->best.cost < 0.05)
+            break;
+        memcpy(x, f->best.change.gain, sizeof(double) * (size_t)N);
+        memcpy(x + N + 1, f->best.change.shift, sizeof(double) * (size_t)N);
+        x[N] = fmin(hi[N], fmax(lo[N], f->best.report.release_time_s));
+    }
+}
+
+// Stage 2: C(t) made anew of bursts, CRS2 (global, seeded: the same search
+// every run) over their onsets in the throw, lengths up to 0.8 s and the
+// release time, until the ball lands within ~5 cm or the budget is spent.
+static void fit_bursts(fit_ctx *f)
+{
+    msyn_skel_throw *s = f->s;
+    int N = s->n_syn, nx = 2 * N * MSYN_ST_BURSTS + 1;
+    double T = s->target_time[s->n_target - 1];
+    double x[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1], lo[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1],
+        hi[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1];
+    for (int i = 0; i + 1 < nx; i += 2) {
+        x[i] = fmin(T, 0.4 + 0.05 * i), lo[i] = 0.0, hi[i] = T; // onsets spread over the throw
+        x[i + 1] = 0.1, lo[i + 1] = 0.0, hi[i + 1] = 0.8;
+    }
+    x[nx - 1] = s->release0, lo[nx - 1] = fmax(0.0, s->release0 - 0.3), hi[nx - 1] = T;
+    nlopt_opt o = nlopt_create(NLOPT_GN_CRS2_LM, (unsigned)nx);
+    if (!o)
+        return;
+    nlopt_srand(1);
+    nlopt_set_lower_bounds(o, lo);
+    nlopt_set_upper_bounds(o, hi);
+    nlopt_set_min_objective(o, burst_cost, f);
+    nlopt_set_population(o, 400);
+    nlopt_set_stopval(o, 0.25); // landing error^2 / (10 cm)^2 + penalties: ~5 cm
+    nlopt_set_maxeval(o, 8000);
+    double fx;
+    nlopt_optimize(o, x, &fx);
+    nlopt_destroy(o);
 }
 
 int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r, char *err,
@@ -350,63 +505,26 @@ int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r,
     f.s = s;
     f.D = D;
     f.best.cost = INFINITY;
-    // the gains, then the release time, then the shifts
+    int evals0 = s->evaluations;
     int N = s->n_syn, nx = 2 * N + 1;
-    double x[2 * MSYN_ST_NMAX + 1], lo[2 * MSYN_ST_NMAX + 1], hi[2 * MSYN_ST_NMAX + 1];
-    double step[2 * MSYN_ST_NMAX + 1];
-    for (int j = 0; j < N; j++) {
-        x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0, step[j] = 0.2;
-        x[N + 1 + j] = 0.0, lo[N + 1 + j] = -0.15, hi[N + 1 + j] = 0.15, step[N + 1 + j] = 0.03;
-    }
-    step[N] = 0.05;
-    // start from the best of a coarse grid: one gain on every synergy x release time
-    x[N] = s->release0;
-    double best = INFINITY, g0 = 1, t0 = s->release0;
-    for (int a = 0; a < 6; a++)
-        for (int b = -5; b <= 5; b++) {
-            double xg[2 * MSYN_ST_NMAX + 1] = {0};
-            for (int j = 0; j < N; j++)
-                xg[j] = 0.75 + 0.3 * a;
-            xg[N] = s->release0 + 0.02 * b;
-            double c = cost((unsigned)nx, xg, NULL, &f);
-            if (c < best)
-                best = c, g0 = xg[0], t0 = xg[N];
-        }
-    for (int j = 0; j < N; j++)
-        x[j] = g0;
-    x[N] = t0;
-    lo[N] = fmax(0.0, s->release0 - 0.3);
-    hi[N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
-    if (x[N] < lo[N] || x[N] > hi[N])
-        x[N] = 0.5 * (lo[N] + hi[N]);
+    double lo[2 * MSYN_ST_NMAX + 1], hi[2 * MSYN_ST_NMAX + 1];
     nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
     if (!o)
         return msyn_fail(err, n, MSYN_ENOMEM, "throw: cannot create the optimizer");
-    nlopt_set_lower_bounds(o, lo);
-    nlopt_set_upper_bounds(o, hi);
-    nlopt_set_min_objective(o, cost, &f);
-    nlopt_set_xtol_rel(o, 1e-4);
-    nlopt_set_initial_step(o, step);
-    double fx;
-    nlopt_set_stopval(o, 0.05); // within about 2 cm: enough
-    nlopt_set_maxeval(o, 150);
-    // restarts from the best so far while the error is above 2 cm
-    for (int round = 0; round < 3; round++) {
-        nlopt_optimize(o, x, &fx);
-        if (f.best.cost < 0.05)
-            break;
-        memcpy(x, f.best.gain, sizeof(double) * (size_t)N);
-        memcpy(x + N + 1, f.best.shift, sizeof(double) * (size_t)N);
-        x[N] = fmin(hi[N], fmax(lo[N], f.best.report.release_time_s));
-    }
+    fit_scaled(&f, o, nx, lo, hi);
     nlopt_destroy(o);
+    f.trial = f.best;
+    if (isfinite(f.best.cost) && landing_error(&f) > 0.05 && landing_ahead(&f) < D) {
+        fit_bursts(&f); // scaling and shifting the recorded C falls short: bursts
+    }
     if (!isfinite(f.best.cost))
         return msyn_fail(err, n, MSYN_EOPTIM, "throw: no adapted throw landed");
     // the best throw again, with the target mat and the path
-    memcpy(s->shift, f.best.shift, sizeof s->shift);
-    int rc = msyn_skel_throw_eval(s, f.best.gain, f.best.report.release_time_s, D, r);
-    memset(s->shift, 0, sizeof s->shift);
-    r->cost = f.best.cost;
+    msyn_skel_throw_change c = f.best.change;
+    double cost = f.best.cost;
+    int rc = msyn_skel_throw_eval(s, &c, f.best.report.release_time_s, D, r);
+    r->cost = cost;
+    r->evaluations = s->evaluations - evals0;
     if (rc)
         return msyn_fail(err, n, rc, "throw: the adapted throw diverged");
     return 0;

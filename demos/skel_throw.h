@@ -3,10 +3,13 @@
 // calibrated model (the pipeline's outputs) or the recorded twin's hidden
 // truth (P*, W*, C*) — through msyn_throw_sim, the ball in the right hand,
 // released at peak hand speed along the throw direction. msyn_skel_throw_fit
-// adapts C(t) with W fixed (a gain and a time shift per synergy) and the
-// release time (BOBYQA) so that the ball lands a given distance ahead; cost =
+// adapts C(t) with W fixed and the release time so that the ball lands a given
+// distance ahead: first a gain and a time shift per synergy (BOBYQA; cost =
 // landing error plus penalties on the change from the recorded C(t) and
-// release, and on effort. Used by `msyn throw`, its test and benchmark.
+// release, and on effort); where that cannot reach the target, C(t) made anew
+// of full-drive bursts, two per synergy (NLopt CRS2, global: the form the
+// fastest throws take; cost as above with the change from the recorded C(t)
+// as its mean square). Used by `msyn throw`, its test and benchmark.
 #ifndef MSYN_SKEL_THROW_H
 #define MSYN_SKEL_THROW_H
 
@@ -16,7 +19,7 @@
 #include "throw_sim.h"
 #include "twin.h"
 
-enum { MSYN_ST_NMAX = 8, MSYN_ST_MUSCLES = 6 };
+enum { MSYN_ST_NMAX = 8, MSYN_ST_MUSCLES = 6, MSYN_ST_BURSTS = 2 };
 
 /// The throws' simulation step (s): the pipeline's default, 500 Hz.
 #define MSYN_ST_DT 0.002
@@ -35,6 +38,20 @@ typedef struct msyn_skel_throw_def {
     const msyn_signal *kinematics, *kinematics_rate; ///< every DOF (rates may be NULL)
     double dt;                       ///< simulation step (s), dividing the control interval
 } msyn_skel_throw_def;
+
+/// How a throw's C(t) departs from the recorded c0_j(t): scaled and shifted,
+///   c_j(t) = max(0, gain_j c0_j(t - shift_j)),
+/// or, with bursts set, made anew of full-drive bursts (10 ms ramps),
+///   c_j(t) = max over b of box(t; burst_on[j][b], burst_on[j][b] + burst_len[j][b]).
+typedef struct msyn_skel_throw_change {
+    double gain[MSYN_ST_NMAX];
+    double shift[MSYN_ST_NMAX]; ///< s
+    int bursts;                 ///< 1: C(t) is the bursts (gain and shift unused)
+    double burst_on[MSYN_ST_NMAX][MSYN_ST_BURSTS], burst_len[MSYN_ST_NMAX][MSYN_ST_BURSTS]; ///< s
+} msyn_skel_throw_change;
+
+/// The recorded C(t): gains 1, shifts 0, no bursts.
+msyn_skel_throw_change msyn_skel_throw_recorded(void);
 
 /// A prepared skeleton throw (owned pieces; free with msyn_skel_throw_free).
 typedef struct msyn_skel_throw {
@@ -56,7 +73,6 @@ typedef struct msyn_skel_throw {
     int ball_live;
     double after;             ///< s of flight simulated after the throw's last sample
     double release0;          ///< the recorded throw's release: its peak hand speed (s)
-    double shift[MSYN_ST_NMAX]; ///< per-synergy time shifts (s) of C(t) used by eval (0)
     int evaluations;
     /// Optional: called at every sample of a throw (10 ms) and of the flight after it.
     void (*on_sample)(void *ctx, const struct msyn_skel_throw *s, double t);
@@ -66,9 +82,10 @@ typedef struct msyn_skel_throw {
 /// One throw's outcome; path rows (t, x, y, z) every 10 ms from release to landing.
 typedef struct msyn_skel_throw_result {
     msyn_ball_report report;
-    double gain[MSYN_ST_NMAX];
-    double shift[MSYN_ST_NMAX]; ///< c_j(t) = gain_j c_j(t - shift_j), c_j the recorded
+    msyn_skel_throw_change change; ///< the C(t) thrown
     double cost;
+    double c_change_rms;           ///< RMS of C(t) - recorded C(t) over samples and synergies
+    int evaluations;               ///< throws the fit simulated (msyn_skel_throw_fit)
     int n_path;
     double path[400 * 4];
 } msyn_skel_throw_result;
@@ -85,14 +102,15 @@ int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, cha
 int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t err_len);
 /// Free everything.
 void msyn_skel_throw_free(msyn_skel_throw *s);
-/// Throw with c_j(t) = gain_j c_j(t - shift_j) (gain NULL: 1; shifts from
-/// s->shift), released at release_time (s; < 0: at peak hand speed along the
-/// throw direction); target_distance 0: no target.
-int msyn_skel_throw_eval(msyn_skel_throw *s, const double *gain, double release_time,
+/// Throw with C(t) changed by c (NULL: the recorded C), released at
+/// release_time (s; < 0: at peak hand speed along the throw direction);
+/// target_distance 0: no target.
+int msyn_skel_throw_eval(msyn_skel_throw *s, const msyn_skel_throw_change *c, double release_time,
                          double target_distance, msyn_skel_throw_result *r);
 /// c_j at target sample k of a throw's C(t) (r NULL: the recorded C).
 double msyn_skel_throw_coeff(const msyn_skel_throw *s, const msyn_skel_throw_result *r, int k, int j);
-/// Adapt the gains, shifts so the ball lands target_distance ahead; r gets the best throw.
+/// Adapt C(t) (gains and shifts; bursts where those cannot reach) and the
+/// release time so the ball lands target_distance ahead; r gets the best throw.
 int msyn_skel_throw_fit(msyn_skel_throw *s, double target_distance, msyn_skel_throw_result *r,
                         char *err, size_t err_len);
 

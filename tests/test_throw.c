@@ -120,25 +120,36 @@ static void adapted_throw_hits_2m(void **s)
     assert_int_equal(count_names("t2", ".tmp") + count_names("t2/frames", ".tmp"), 0);
 }
 
-// The pipeline's calibrated model (msyn demo's outputs) throws to 4 m.
-static void calibrated_model_hits_4m(void **s)
+// The pipeline's calibrated model (msyn demo's outputs) throws to 4 m by
+// scaling and shifting its C(t), and to 7 m, past what that reaches, with bursts.
+static void calibrated_model_hits_4_and_7m(void **s)
 {
     (void)s;
     assert_int_equal(test_cli_run("demo --out $D/demo"), 0);
     assert_int_equal(test_cli_run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
-                                  "--params $D/demo/params_calibrated.json --target-distance 4 --out $D/t4"), 0);
+                                  "--params $D/demo/params_calibrated.json --target-distance 4,7 "
+                                  "--out $D/t4"), 0);
     char p[512];
     snprintf(p, sizeof p, "%s/t4/report.json", test_dir);
-    json_object *o = json_object_from_file(p), *v;
+    json_object *o = json_object_from_file(p), *v, *t;
     assert_non_null(o);
     assert_true(json_object_object_get_ex(o, "model", &v));
     assert_string_equal(json_object_get_string(v), "calibrated");
-    assert_true(json_object_object_get_ex(o, "landing_error_m", &v));
-    double e = json_object_get_double(v);
-    assert_true(json_object_object_get_ex(o, "release_angle_deg", &v));
-    print_message("calibrated model, 4 m target: landing error %.3f m, release angle %.1f deg\n", e,
-                  json_object_get_double(v));
-    assert_true(e < 0.1);
+    assert_true(json_object_object_get_ex(o, "targets_hit", &v));
+    assert_int_equal(json_object_get_int(v), 2);
+    assert_true(json_object_object_get_ex(o, "targets", &t));
+    for (int i = 0; i < 2; i++) {
+        json_object *ti = json_object_array_get_idx(t, (size_t)i);
+        assert_true(json_object_object_get_ex(ti, "landing_error_m", &v));
+        double e = json_object_get_double(v);
+        assert_true(json_object_object_get_ex(ti, "c_form", &v));
+        const char *form = json_object_get_string(v);
+        assert_true(json_object_object_get_ex(ti, "release_speed_mps", &v));
+        print_message("calibrated model, %d m target: landing error %.3f m, C(t) %s, "
+                      "release %.2f m/s\n", i ? 7 : 4, e, form, json_object_get_double(v));
+        assert_true(e < 0.1);
+        assert_string_equal(form, i ? "bursts" : "scaled"); // 7 m: past the recorded shape's reach
+    }
     json_object_put(o);
     // the same parameters with m1 and m2 swapped would pair them with the wrong W rows: refused
     msyn_param_set ps, sw = {.activation = {0}};
@@ -216,7 +227,7 @@ int main(void)
         cmocka_unit_test(recorded_throw_releases_once),
         cmocka_unit_test(adapted_throw_hits_2m),
         cmocka_unit_test(frames_gif),
-        cmocka_unit_test(calibrated_model_hits_4m), // makes $D/demo for bad_input
+        cmocka_unit_test(calibrated_model_hits_4_and_7m), // makes $D/demo for bad_input
         cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests(tests, test_cli_setup, test_dir_teardown);
