@@ -170,13 +170,14 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
             cs[i][N + j] = (msyn_series){.x = tt, .y = ct[MAX_TARGETS][j], .n = m, .dashed = 1,
                                          .color = j + 1};
         }
-        snprintf(title[i], sizeof title[i], "C(t) for %.1f m (dashed: recorded)", D[i]);
+        snprintf(title[i], sizeof title[i], "C(t) to %.1f m, dashed: recorded", D[i]);
         p[1 + i] = (msyn_panel){.title = title[i], .xlabel = "time (s)", .ylabel = "c",
                                 .series = cs[i], .n_series = 2 * N};
     }
     p[0] = (msyn_panel){.title = "ball paths", .xlabel = "distance ahead (m)", .ylabel = "height (m)",
                         .series = ps, .n_series = nt};
-    return msyn_plot_lines(path, 450 * (1 + nt), 450, p, 1 + nt, 1 + nt, err, n);
+    int cols = nt > 1 ? 2 : 1 + nt, rows = (1 + nt + cols - 1) / cols;
+    return msyn_plot_lines(path, 700 * cols, 450 * rows, p, 1 + nt, cols, err, n);
 }
 
 int msyn_cmd_throw(int argc, char **argv)

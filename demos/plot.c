@@ -57,22 +57,25 @@ static void range(const msyn_panel *p, double *x0, double *x1, double *y0, doubl
     *y0 -= pad, *y1 += pad;
 }
 
+// The labelled series' legend (unlabelled ones are left out).
 static void legend(const msyn_panel *p)
 {
-    int n = p->n_series;
+    int n = 0;
     PLINT opt[16], tcol[16], lcol[16], lsty[16];
     PLFLT lwid[16];
     const char *text[16];
-    if (n > 16)
-        n = 16;
-    for (int s = 0; s < n; s++) {
-        opt[s] = PL_LEGEND_LINE;
-        tcol[s] = INK;
-        lcol[s] = FIRST_COLOR + p->series[s].color % N_PALETTE;
-        lsty[s] = p->series[s].dashed ? 2 : 1;
-        lwid[s] = 2.0;
-        text[s] = p->series[s].label ? p->series[s].label : "";
+    for (int s = 0; s < p->n_series && n < 16; s++) {
+        if (!p->series[s].label)
+            continue;
+        opt[n] = PL_LEGEND_LINE;
+        tcol[n] = INK;
+        lcol[n] = FIRST_COLOR + p->series[s].color % N_PALETTE;
+        lsty[n] = p->series[s].dashed ? 2 : 1;
+        lwid[n] = 2.0;
+        text[n++] = p->series[s].label;
     }
+    if (!n)
+        return;
     PLFLT w, h;
     pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT |
              PL_POSITION_INSIDE, 0.01, 0.01, 0.08, 0, INK, 1, 0, 0, n, opt, 1.0, 0.8, 2.0, 1.0, tcol,
@@ -106,8 +109,7 @@ int msyn_plot_lines(const char *path, int width, int height, const msyn_panel *p
         }
         pllsty(1);
         plwidth(1.0);
-        if (p->n_series > 1 || (p->n_series == 1 && p->series[0].label))
-            legend(p);
+        legend(p);
     }
     return finish(tmp, path, err, n);
 }
