@@ -520,7 +520,7 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     json_object_object_add(c, "cost_final_rad2", json_object_new_double(res->calib.cost_final));
     json_object *cw = json_object_new_array(), *aw = json_object_new_array();
     for (int j = 0; j < 3; j++) {
-        json_object_array_add(cw, json_object_new_double(res->dof_weight[j] * res->dof_weight[j]));
+        json_object_array_add(cw, json_object_new_double(res->calibrate_dof_weight[j]));
         json_object_array_add(aw, json_object_new_double(res->dof_weight[j]));
     }
     json_object_object_add(c, "dof_weights", cw);

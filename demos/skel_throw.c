@@ -312,6 +312,8 @@ int msyn_skel_throw_eval(msyn_skel_throw *s, const msyn_skel_throw_change *c, do
     bd.target_distance = target_distance;
     bd.release_time = release_time;
     r->change = c ? *c : msyn_skel_throw_recorded();
+    r->cost = NAN; // set by a fit
+    r->evaluations = 1;
     int rc = rollout(s, c, &bd, r, NULL, NULL);
     double d2 = 0;
     for (int i = 0; i < s->n_target * s->n_syn; i++)
@@ -468,7 +470,7 @@ static void fit_scaled(fit_ctx *f, nlopt_opt o, int nx, double *lo, double *hi)
 // Stage 2: C(t) made anew of bursts, CRS2 (global, seeded: the same search
 // every run) over their onsets in the throw, lengths up to 0.8 s and the
 // release time, until the ball lands within ~5 cm or the budget is spent.
-static void fit_bursts(fit_ctx *f)
+static int fit_bursts(fit_ctx *f)
 {
     msyn_skel_throw *s = f->s;
     int N = s->n_syn, nx = 2 * N * MSYN_ST_BURSTS + 1;
@@ -482,7 +484,7 @@ static void fit_bursts(fit_ctx *f)
     x[nx - 1] = s->release0, lo[nx - 1] = fmax(0.0, s->release0 - 0.3), hi[nx - 1] = T;
     nlopt_opt o = nlopt_create(NLOPT_GN_CRS2_LM, (unsigned)nx);
     if (!o)
-        return;
+        return MSYN_ENOMEM;
     nlopt_srand(1);
     nlopt_set_lower_bounds(o, lo);
     nlopt_set_upper_bounds(o, hi);
@@ -493,6 +495,7 @@ static void fit_bursts(fit_ctx *f)
     double fx;
     nlopt_optimize(o, x, &fx);
     nlopt_destroy(o);
+    return 0;
 }
 
 int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r, char *err,
@@ -514,8 +517,9 @@ int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r,
     fit_scaled(&f, o, nx, lo, hi);
     nlopt_destroy(o);
     f.trial = f.best;
-    if (isfinite(f.best.cost) && landing_error(&f) > 0.05 && landing_ahead(&f) < D) {
-        fit_bursts(&f); // scaling and shifting the recorded C falls short: bursts
+    if (isfinite(f.best.cost) && landing_error(&f) >= 0.1 && landing_ahead(&f) < D) {
+        if (fit_bursts(&f)) // scaling and shifting the recorded C falls short: bursts
+            return msyn_fail(err, n, MSYN_ENOMEM, "throw: cannot create the optimizer");
     }
     if (!isfinite(f.best.cost))
         return msyn_fail(err, n, MSYN_EOPTIM, "throw: no adapted throw landed");

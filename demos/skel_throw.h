@@ -41,8 +41,10 @@ typedef struct msyn_skel_throw_def {
 
 /// How a throw's C(t) departs from the recorded c0_j(t): scaled and shifted,
 ///   c_j(t) = max(0, gain_j c0_j(t - shift_j)),
-/// or, with bursts set, made anew of full-drive bursts (10 ms ramps),
-///   c_j(t) = max over b of box(t; burst_on[j][b], burst_on[j][b] + burst_len[j][b]).
+/// or, with bursts set, made anew of full-drive bursts,
+///   c_j(t) = max over b of box(t; burst_on[j][b], burst_on[j][b] + burst_len[j][b]),
+/// box(t; a, b) 1 between a and b with linear 10 ms ramps centred on each (so a
+/// burst shorter than 10 ms peaks below 1); C(t) takes it at the samples.
 typedef struct msyn_skel_throw_change {
     double gain[MSYN_ST_NMAX];
     double shift[MSYN_ST_NMAX]; ///< s
@@ -83,9 +85,9 @@ typedef struct msyn_skel_throw {
 typedef struct msyn_skel_throw_result {
     msyn_ball_report report;
     msyn_skel_throw_change change; ///< the C(t) thrown
-    double cost;
+    double cost;                   ///< the fit's (NAN from msyn_skel_throw_eval)
     double c_change_rms;           ///< RMS of C(t) - recorded C(t) over samples and synergies
-    int evaluations;               ///< throws the fit simulated (msyn_skel_throw_fit)
+    int evaluations;               ///< throws simulated for it (1 by msyn_skel_throw_eval)
     int n_path;
     double path[400 * 4];
 } msyn_skel_throw_result;

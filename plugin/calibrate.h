@@ -1,5 +1,5 @@
 // Muscle parameter calibration (paper eq. 12): P = {F0, l_mr, r} per muscle and
-// q_r per DOF, minimising sum_t sum_k (q_k(t) - q_dk(t))^2 over whole-throw
+// q_r per DOF, minimising sum_t sum_k w_k (q_k(t) - q_dk(t))^2 (w = 1: eq. 12) over whole-throw
 // simulations driven by fixed synergies, within eq. 12's bounds (moment-arm
 // sign fixed by the muscle's action). NLopt's BOBYQA (Powell): bounded,
 // derivative-free, built for smooth noise-free objectives such as a

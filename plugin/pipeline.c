@@ -113,16 +113,22 @@ static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
         memcpy(kept, model->params, sizeof *kept * (size_t)M);
         msyn_calibrate_result cr = {0};
         msyn_adapt_result ar;
-        int bad = msyn_calibrate(sim, model, st, res->C_adapted, dof, &cp, &cr, err, n);
-        if (!bad)
-            bad = msyn_adapt(sim, model, st, in->C_init, C, ao, &ar, err, n);
+        int rc = msyn_calibrate(sim, model, st, res->C_adapted, dof, &cp, &cr, err, n);
+        if (!rc)
+            rc = msyn_adapt(sim, model, st, in->C_init, C, ao, &ar, err, n);
         res->calib.evals += cr.evals;
-        res->adapt.evals += bad ? 0 : ar.evals;
-        double cost = bad ? INFINITY : msyn_throw_cost(sim, model, st, C, ao->input, co->dof_weight, q);
+        res->adapt.evals += rc ? 0 : ar.evals;
+        if (rc && rc != MSYN_EDIVERGED && rc != MSYN_EOPTIM) { // not the pass's outcome: an error
+            free(C), free(q), free(kept);
+            return rc;
+        }
+        double cost = rc ? INFINITY : msyn_throw_cost(sim, model, st, C, ao->input, co->dof_weight, q);
         // no better (or diverged): the pass before stands
         if (!(cost < res->pass_cost[pass - 1])) {
             for (int i = 0; i < M; i++)
                 msyn_model_set_params(model, i, &kept[i], NULL, 0);
+            if (err && n)
+                err[0] = '\0';
             break;
         }
         memcpy(res->C_adapted, C, c_bytes);
@@ -199,6 +205,8 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
             co.dof_weight[j] = ao.dof_weight[j] * ao.dof_weight[j];
     }
     memcpy(res->dof_weight, ao.dof_weight, sizeof res->dof_weight);
+    memcpy(res->calibrate_dof_weight, co.dof_weight, sizeof res->calibrate_dof_weight);
+    res->passes = 1;
     double t0;
     // raw replay: default parameters, extracted synergies (paper §3.2)
     if (!rc) {

@@ -70,9 +70,13 @@ typedef struct msyn_pipeline_result {
     double c_correlation;          ///< Pearson correlation of C_adapted with C_init
     msyn_calibrate_result calib;
     msyn_adapt_result adapt;
-    int passes;                    ///< calibration + adaptation passes kept (>= 1)
+    /// Calibration + adaptation passes kept (>= 1). The "adapted" stage,
+    /// C_adapted and calibrated are the last kept pass's; the "calibrated"
+    /// stage is the first calibration's, with C_init (the paper's stage).
+    int passes;
     double pass_cost[MSYN_PIPELINE_MAX_PASSES]; ///< weighted whole-throw error after each (rad^2)
-    double dof_weight[3];          ///< the adaptation's factors on each DOF's errors (squared in calibration)
+    double dof_weight[3];          ///< the adaptation's factors on each DOF's errors
+    double calibrate_dof_weight[3]; ///< the calibration's, on each DOF's squared errors
     double total_seconds;
 } msyn_pipeline_result;
 

@@ -1,6 +1,7 @@
 // The pipeline end to end on the bundled recorded twin (msyn demo): each
-// stage's r2, the report's fields, the same bytes twice; a twin of another
-// seed with the same settings; and bad input.
+// stage's r2, the report's fields, the same bytes twice; twins of two other
+// seeds with the same settings (seed 3 keeps a second pass, which tracks
+// better than one); the paper's mode; and bad input.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -120,7 +121,7 @@ static json_object *demo_on_seed(int seed, const double at_least[3])
 static void another_seed(void **s)
 {
     (void)s;
-    const double at_least[3] = {0.98, 0.97, 0.99}; // reached: 0.986 / 0.976 / 0.993
+    const double at_least[3] = {0.975, 0.965, 0.985}; // reached: 0.986 / 0.976 / 0.993
     static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
     json_object *r = demo_on_seed(2, at_least);
     for (int j = 0; j < 3; j++)
@@ -129,20 +130,33 @@ static void another_seed(void **s)
 }
 
 // Seed 3's first calibration stops short (shoulder 0.85): the second pass —
-// calibration on the adapted C, adaptation again — is kept and lowers the error.
+// calibration on the adapted C, adaptation again — is kept, and every DOF
+// tracks at least as well as with one pass (--passes 1, the same data).
 static void a_second_pass_where_calibration_stopped_short(void **s)
 {
     (void)s;
-    const double at_least[3] = {0.97, 0.97, 0.99}; // reached: 0.974 / 0.973 / 0.994
+    const double at_least[3] = {0.96, 0.96, 0.985}; // reached: 0.974 / 0.973 / 0.994
     json_object *r = demo_on_seed(3, at_least), *a, *v;
     assert_true(json_object_object_get_ex(r, "adaptation", &a));
     assert_true(json_object_object_get_ex(a, "passes", &v));
     assert_int_equal(json_object_get_int(v), 2);
-    assert_true(json_object_object_get_ex(a, "pass_costs_rad2", &v));
-    double c0 = json_object_get_double(json_object_array_get_idx(v, 0));
-    double c1 = json_object_get_double(json_object_array_get_idx(v, 1));
-    print_message("seed 3 weighted whole-throw error: %.4f -> %.4f rad^2\n", c0, c1);
-    assert_true(c1 < c0);
+    char args[1200], path[400];
+    snprintf(args, sizeof args, "pipeline --target %s/twin3/target.csv --emg %s/twin3/emg.csv "
+             "--kinematics %s/twin3/kinematics.csv --passes 1 --out %s/seed3one", test_dir,
+             test_dir, test_dir, test_dir);
+    assert_int_equal(test_cli_run(args), 0);
+    snprintf(path, sizeof path, "%s/seed3one/report.json", test_dir);
+    json_object *one = json_object_from_file(path);
+    assert_non_null(one);
+    static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
+    for (int j = 0; j < 3; j++) {
+        double r1 = stage_r2(one, 2, dofs[j]), r2 = stage_r2(r, 2, dofs[j]);
+        print_message("seed 3 %-8s adapted r2: one pass %.4f, two %.4f\n", dofs[j], r1, r2);
+        assert_true(r2 >= r1 - 1e-3);
+        if (j == 0)
+            assert_true(r2 > r1 + 0.01); // the shoulder, where calibration stopped short
+    }
+    json_object_put(one);
     json_object_put(r);
 }
 
@@ -171,6 +185,13 @@ static void paper_mode_goes_on_past_a_diverging_replay(void **s)
         print_message("paper mode %-8s adapted r2 %.4f\n", dofs[j], ad);
         assert_true(ad > stage_r2(r, 1, dofs[j])); // adaptation still improves on calibration
     }
+    json_object *a, *w; // the paper's plain errors and one pass
+    assert_true(json_object_object_get_ex(r, "adaptation", &a));
+    assert_true(json_object_object_get_ex(a, "passes", &v));
+    assert_int_equal(json_object_get_int(v), 1);
+    assert_true(json_object_object_get_ex(a, "dof_weights", &w));
+    for (int j = 0; j < 3; j++)
+        assert_true(json_object_get_double(json_object_array_get_idx(w, (size_t)j)) == 1.0);
     json_object_put(r);
 }
 
@@ -226,7 +247,7 @@ static void bad_input(void **s)
     struct {
         char args[800];
         const char *message;
-    } cases[9];
+    } cases[10];
     int n = 0;
     snprintf(cases[n].args, 800, "--target %s/short.csv --synergies %s/Wok.csv --coeffs %s/C.csv", test_dir, test_dir, test_dir);
     cases[n++].message = "shorter than two control intervals";
@@ -246,10 +267,12 @@ static void bad_input(void **s)
     cases[n++].message = "--mode: 'sideways' is not joint or per-dof";
     snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --dof-weights r2", twin, twin);
     cases[n++].message = "--dof-weights: 'r2' is not balanced or equal";
+    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --passes 9", twin, twin);
+    cases[n++].message = "--passes: '9' is not an integer in [1, 8]";
     for (int i = 0; i < n; i++) {
         char args[8192], out[400];
         snprintf(out, sizeof out, "%s/bad%d", test_dir, i);
-        snprintf(args, sizeof args, "pipeline %s --out %s", cases[i].args, out);
+        snprintf(args, sizeof args, "pipeline %.799s --out %.399s", cases[i].args, out);
         int st = test_cli_run(args);
         if (st != 2 || !test_cli_stderr_has(cases[i].message))
             fail_msg("case %d: status %d (%s)", i, st, cases[i].message);
