@@ -27,6 +27,18 @@ double msyn_rmse(const double *ref, int rs, const double *y, int ys, int n)
     return n > 0 ? sqrt(ss / n) : NAN;
 }
 
+double msyn_variance(const double *x, int xs, int n)
+{
+    if (n < 1)
+        return NAN;
+    double mean = 0.0, v = 0.0;
+    for (int i = 0; i < n; i++)
+        mean += x[i * xs] / n;
+    for (int i = 0; i < n; i++)
+        v += (x[i * xs] - mean) * (x[i * xs] - mean) / n;
+    return v;
+}
+
 double msyn_correlation(const double *x, int xs, const double *y, int ys, int n)
 {
     double mx = 0.0, my = 0.0;

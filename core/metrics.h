@@ -7,6 +7,8 @@
 double msyn_r2(const double *ref, int ref_stride, const double *y, int y_stride, int n);
 /// Root-mean-square difference.
 double msyn_rmse(const double *ref, int ref_stride, const double *y, int y_stride, int n);
+/// Population variance (mean squared deviation from the mean) of n samples.
+double msyn_variance(const double *x, int stride, int n);
 /// Pearson correlation of x and y; NAN if either is constant.
 double msyn_correlation(const double *x, int x_stride, const double *y, int y_stride, int n);
 

@@ -12,8 +12,8 @@ void msyn_flexion_free(msyn_flexion *f)
     memset(f, 0, sizeof *f);
 }
 
-int msyn_flexion_read(const char *path, double from, double to, msyn_flexion *f, char *err,
-                      size_t n)
+int msyn_flexion_read(const char *path, double from, double to, double dt_sim, msyn_flexion *f,
+                      char *err, size_t n)
 {
     memset(f, 0, sizeof *f);
     msyn_table t;
@@ -35,6 +35,10 @@ int msyn_flexion_read(const char *path, double from, double to, msyn_flexion *f,
                            "%s:%d:1 (time_s): sampling is not uniform (step %g s, the first is %g s)",
                            path, msyn_table_line(&t, r), step, dt);
     }
+    double steps = dt_sim > 0 ? dt / dt_sim : 1.0;
+    if (!rc && (steps < 0.5 || fabs(steps - lround(steps)) > 1e-6 * steps))
+        rc = msyn_fail(err, n, MSYN_EINVAL, "%s: the sampling period %g s is not a whole number "
+                       "of %g s simulation steps", path, dt, dt_sim);
     int r0 = 0, r1 = rc ? 0 : t.n_rows;
     while (r0 < r1 && t.data[(size_t)r0 * w] < from - 1e-9)
         r0++;

@@ -17,9 +17,10 @@ typedef struct msyn_flexion {
 } msyn_flexion;
 
 /// Read path, keep the rows in [from, to] s (to < 0: to the end); at least 3
-/// samples. 0, or MSYN_EPARSE/EINVAL/EIO/ENOMEM with "FILE:LINE:COL (column): ..." in err.
-int msyn_flexion_read(const char *path, double from, double to, msyn_flexion *f, char *err,
-                      size_t err_len);
+/// samples, sampled every whole number of simulation steps dt (s; dt <= 0: any
+/// period). 0, or MSYN_EPARSE/EINVAL/EIO/ENOMEM with "FILE:LINE:COL (column): ..." in err.
+int msyn_flexion_read(const char *path, double from, double to, double dt, msyn_flexion *f,
+                      char *err, size_t err_len);
 void msyn_flexion_free(msyn_flexion *f);
 
 #endif

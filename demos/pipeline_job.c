@@ -93,15 +93,8 @@ static int load_target(const msyn_job *job, inputs *in)
 {
     char err[512];
     msyn_flexion f;
-    if (msyn_flexion_read(job->target, job->from, job->to, &f, err, sizeof err))
+    if (msyn_flexion_read(job->target, job->from, job->to, job->dt, &f, err, sizeof err))
         return bad(job, err);
-    double steps = f.period / job->dt;
-    if (steps < 0.5 || fabs(steps - lround(steps)) > 1e-6 * steps) {
-        snprintf(err, sizeof err, "%s: the sampling period %g s is not a whole number of "
-                 "simulation steps (--dt %g s)", job->target, f.period, job->dt);
-        msyn_flexion_free(&f);
-        return bad(job, err);
-    }
     in->n_target = f.n;
     in->t = f.t; // the job owns them from here
     in->q = f.q;

@@ -333,23 +333,22 @@ typedef struct fit_ctx {
     msyn_skel_throw *s;
     double D;
     msyn_skel_throw_result trial, best;
-    int failed;
 } fit_ctx;
 
-// The trial's landing point: distance from the target centre (origin + D
+// A throw's landing point: distance from the target centre (origin + D
 // direction), and along the direction from the origin (m).
-static double landing_error(const fit_ctx *f)
+static double landing_error(const fit_ctx *f, const msyn_skel_throw_result *r)
 {
     const msyn_ball_def *bd = &f->s->ball_def;
-    const double *p = f->trial.report.landing_point;
+    const double *p = r->report.landing_point;
     return hypot(p[0] - bd->origin[0] - f->D * bd->direction[0],
                  p[1] - bd->origin[1] - f->D * bd->direction[1]);
 }
 
-static double landing_ahead(const fit_ctx *f)
+static double landing_ahead(const fit_ctx *f, const msyn_skel_throw_result *r)
 {
     const msyn_ball_def *bd = &f->s->ball_def;
-    const double *p = f->trial.report.landing_point;
+    const double *p = r->report.landing_point;
     return (p[0] - bd->origin[0]) * bd->direction[0] + (p[1] - bd->origin[1]) * bd->direction[1];
 }
 
@@ -374,11 +373,9 @@ static double effort(const msyn_skel_throw *s)
 static int trial(fit_ctx *f, const msyn_skel_throw_change *c, double t_release, double penalty,
                  double w_change)
 {
-    if (msyn_skel_throw_eval(f->s, c, t_release, f->D, &f->trial) || !f->trial.report.landed) {
-        f->failed++;
+    if (msyn_skel_throw_eval(f->s, c, t_release, f->D, &f->trial) || !f->trial.report.landed)
         return 1;
-    }
-    double e = landing_error(f), d = f->trial.c_change_rms;
+    double e = landing_error(f, &f->trial), d = f->trial.c_change_rms;
     f->trial.cost = e * e / 0.01 + penalty + w_change * d * d + 0.01 * effort(f->s);
     if (f->trial.cost < f->best.cost)
         f->best = f->trial;
@@ -421,11 +418,12 @@ static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
 // Stage 1: BOBYQA over gains, shifts and the release time from the best of a
 // coarse grid (one gain on every synergy x release time), restarted from the
 // best so far while the error is above ~2 cm.
-static void fit_scaled(fit_ctx *f, nlopt_opt o, int nx, double *lo, double *hi)
+static int fit_scaled(fit_ctx *f)
 {
     msyn_skel_throw *s = f->s;
-    int N = s->n_syn;
-    double x[2 * MSYN_ST_NMAX + 1], step[2 * MSYN_ST_NMAX + 1];
+    int N = s->n_syn, nx = 2 * N + 1;
+    double x[2 * MSYN_ST_NMAX + 1], step[2 * MSYN_ST_NMAX + 1], lo[2 * MSYN_ST_NMAX + 1],
+        hi[2 * MSYN_ST_NMAX + 1];
     for (int j = 0; j < N; j++) {
         x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0, step[j] = 0.2;
         x[N + 1 + j] = 0.0, lo[N + 1 + j] = -0.15, hi[N + 1 + j] = 0.15, step[N + 1 + j] = 0.03;
@@ -449,6 +447,9 @@ static void fit_scaled(fit_ctx *f, nlopt_opt o, int nx, double *lo, double *hi)
     hi[N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
     if (x[N] < lo[N] || x[N] > hi[N])
         x[N] = 0.5 * (lo[N] + hi[N]);
+    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
+    if (!o)
+        return MSYN_ENOMEM;
     nlopt_set_lower_bounds(o, lo);
     nlopt_set_upper_bounds(o, hi);
     nlopt_set_min_objective(o, scaled_cost, f);
@@ -465,6 +466,8 @@ static void fit_scaled(fit_ctx *f, nlopt_opt o, int nx, double *lo, double *hi)
         memcpy(x + N + 1, f->best.change.shift, sizeof(double) * (size_t)N);
         x[N] = fmin(hi[N], fmax(lo[N], f->best.report.release_time_s));
     }
+    nlopt_destroy(o);
+    return 0;
 }
 
 // Stage 2: C(t) made anew of bursts, CRS2 (global, seeded: the same search
@@ -509,25 +512,18 @@ int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r,
     f.D = D;
     f.best.cost = INFINITY;
     int evals0 = s->evaluations;
-    int N = s->n_syn, nx = 2 * N + 1;
-    double lo[2 * MSYN_ST_NMAX + 1], hi[2 * MSYN_ST_NMAX + 1];
-    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
-    if (!o)
-        return msyn_fail(err, n, MSYN_ENOMEM, "throw: cannot create the optimizer");
-    fit_scaled(&f, o, nx, lo, hi);
-    nlopt_destroy(o);
-    f.trial = f.best;
-    if (isfinite(f.best.cost) && landing_error(&f) >= 0.1 && landing_ahead(&f) < D) {
-        if (fit_bursts(&f)) // scaling and shifting the recorded C falls short: bursts
-            return msyn_fail(err, n, MSYN_ENOMEM, "throw: cannot create the optimizer");
-    }
+    // scaling and shifting the recorded C; bursts where that lands 10 cm or more short
+    int rc = fit_scaled(&f);
+    if (!rc && isfinite(f.best.cost) && landing_error(&f, &f.best) >= 0.1 &&
+        landing_ahead(&f, &f.best) < D)
+        rc = fit_bursts(&f);
+    if (rc)
+        return msyn_fail(err, n, rc, "throw: cannot create the optimizer");
     if (!isfinite(f.best.cost))
         return msyn_fail(err, n, MSYN_EOPTIM, "throw: no adapted throw landed");
     // the best throw again, with the target mat and the path
-    msyn_skel_throw_change c = f.best.change;
-    double cost = f.best.cost;
-    int rc = msyn_skel_throw_eval(s, &c, f.best.report.release_time_s, D, r);
-    r->cost = cost;
+    rc = msyn_skel_throw_eval(s, &f.best.change, f.best.report.release_time_s, D, r);
+    r->cost = f.best.cost;
     r->evaluations = s->evaluations - evals0;
     if (rc)
         return msyn_fail(err, n, rc, "throw: the adapted throw diverged");

@@ -38,12 +38,7 @@ int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *
     } else if (N > MSYN_ST_NMAX) {
         snprintf(err, sizeof err, "%s: %d synergies, at most %d", in->synergies, N, MSYN_ST_NMAX);
         rc = bad(err);
-    } else if (msyn_flexion_read(in->recorded, 0.0, -1.0, &in->rec, err, sizeof err)) {
-        rc = bad(err);
-    } else if (fabs(in->rec.period / dt - lround(in->rec.period / dt)) > 1e-6 * (in->rec.period / dt) ||
-               lround(in->rec.period / dt) < 1) {
-        snprintf(err, sizeof err, "%s: the sampling period %g s is not a whole number of %g s "
-                 "simulation steps", in->recorded, in->rec.period, dt);
+    } else if (msyn_flexion_read(in->recorded, 0.0, -1.0, dt, &in->rec, err, sizeof err)) {
         rc = bad(err);
     } else if (set.n_samples != in->rec.n || fabs(set.time[0]) > 1e-9 ||
                fabs(set.time[1] - set.time[0] - in->rec.period) > 1e-6 * in->rec.period) {

@@ -1,7 +1,7 @@
 // C(t) adaptation (paper eq. 13) and activation filtering (eqs. 14-17): with W
 // fixed, each control interval's coefficients c in (0, 1)^N are chosen from a
 // restored snapshot to minimise the flexion error at the interval's end,
-//   sum_k |q_k - q_dk| + w_rate T sum_k |qdot_k - qdot_dk|
+//   sum_k w_k (|q_k - q_dk| + w_rate T |qdot_k - qdot_dk|)      (w_k: dof_weight)
 //   + w_init ||c - c_init||^2 + w_effort ||c||^2 + w_smooth ||c - c_prev||^2,
 // then the world advances with the chosen c. With a horizon of H intervals the
 // error terms are summed at the ends of the next H intervals, c held over all

@@ -1,6 +1,7 @@
 #include "calibrate.h"
 
 #include "emg.h"
+#include "metrics.h"
 #include "synergy.h"
 
 #include <math.h>
@@ -227,14 +228,8 @@ static int make_fit(fit_data *f, msyn_throw_sim *sim, const msyn_model *model, c
             f->act[(size_t)k * (size_t)M + (size_t)i] = act[i];
         }
     }
-    for (int j = 0; j < 3; j++) {
-        double m = 0, v = 0;
-        for (int k = 0; k < T; k++)
-            m += f->tau[3 * k + j] / T;
-        for (int k = 0; k < T; k++)
-            v += (f->tau[3 * k + j] - m) * (f->tau[3 * k + j] - m) / T;
-        f->w[j] = 1.0 / (v + 1e-6);
-    }
+    for (int j = 0; j < 3; j++)
+        f->w[j] = 1.0 / (msyn_variance(f->tau + j, 3, T) + 1e-6);
     free(col), free(u);
     return rc;
 }

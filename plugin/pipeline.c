@@ -65,12 +65,7 @@ static void balanced_weights(const double *target, int n, double w[3])
 {
     double sd[3], mean = 0;
     for (int j = 0; j < 3; j++) {
-        double m = 0, v = 0;
-        for (int k = 0; k < n; k++)
-            m += target[3 * k + j] / n;
-        for (int k = 0; k < n; k++)
-            v += (target[3 * k + j] - m) * (target[3 * k + j] - m) / n;
-        sd[j] = sqrt(v);
+        sd[j] = sqrt(msyn_variance(target + j, 3, n));
         mean += sd[j] / 3;
     }
     for (int j = 0; j < 3; j++)

@@ -17,6 +17,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
+
+// Run `msyn ARGS` (exit 0 expected) and read the report it wrote to OUT (under the test dir).
+static json_object *run_for_report(const char *args, const char *out)
+{
+    assert_int_equal(test_cli_run(args), 0);
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s/report.json", test_dir, out);
+    json_object *r = json_object_from_file(path);
+    assert_non_null(r);
+    return r;
+}
+
 static double stage_r2(json_object *report, int stage, const char *dof)
 {
     json_object *stages, *s, *r2, *v;
@@ -50,11 +63,7 @@ static void demo_on_the_twin(void **s)
     (void)s;
     char args[600], path[400];
     snprintf(args, sizeof args, "demo --out %s/a", test_dir);
-    assert_int_equal(test_cli_run(args), 0);
-    snprintf(path, sizeof path, "%s/a/report.json", test_dir);
-    json_object *r = json_object_from_file(path);
-    assert_non_null(r);
-    static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
+    json_object *r = run_for_report(args, "a");
     for (int j = 0; j < 3; j++) {
         double raw = stage_r2(r, 0, dofs[j]), cal = stage_r2(r, 1, dofs[j]), ad = stage_r2(r, 2, dofs[j]);
         print_message("%-8s r2 raw %.4f calibrated %.4f adapted %.4f\n", dofs[j], raw, cal, ad);
@@ -101,15 +110,12 @@ static void demo_on_the_twin(void **s)
 // the shoulder and wrist), so the callers hold what is reached.
 static json_object *demo_on_seed(int seed, const double at_least[3])
 {
-    char args[600], path[400];
+    char args[600], out[32];
     snprintf(args, sizeof args, "twin --seed %d --out %s/twin%d", seed, test_dir, seed);
     assert_int_equal(test_cli_run(args), 0);
-    snprintf(args, sizeof args, "demo --data %s/twin%d --out %s/seed%d", test_dir, seed, test_dir, seed);
-    assert_int_equal(test_cli_run(args), 0);
-    snprintf(path, sizeof path, "%s/seed%d/report.json", test_dir, seed);
-    json_object *r = json_object_from_file(path);
-    assert_non_null(r);
-    static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
+    snprintf(out, sizeof out, "seed%d", seed);
+    snprintf(args, sizeof args, "demo --data %s/twin%d --out %s/%s", test_dir, seed, test_dir, out);
+    json_object *r = run_for_report(args, out);
     for (int j = 0; j < 3; j++) {
         double cal = stage_r2(r, 1, dofs[j]), ad = stage_r2(r, 2, dofs[j]);
         print_message("seed %d %-8s r2 calibrated %.4f adapted %.4f\n", seed, dofs[j], cal, ad);
@@ -122,7 +128,6 @@ static void another_seed(void **s)
 {
     (void)s;
     const double at_least[3] = {0.975, 0.965, 0.985}; // reached: 0.986 / 0.976 / 0.993
-    static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
     json_object *r = demo_on_seed(2, at_least);
     for (int j = 0; j < 3; j++)
         assert_true(stage_r2(r, 1, dofs[j]) >= 0.90); // the calibration threshold holds
@@ -140,15 +145,11 @@ static void a_second_pass_where_calibration_stopped_short(void **s)
     assert_true(json_object_object_get_ex(r, "adaptation", &a));
     assert_true(json_object_object_get_ex(a, "passes", &v));
     assert_int_equal(json_object_get_int(v), 2);
-    char args[1200], path[400];
+    char args[1200];
     snprintf(args, sizeof args, "pipeline --target %s/twin3/target.csv --emg %s/twin3/emg.csv "
              "--kinematics %s/twin3/kinematics.csv --passes 1 --out %s/seed3one", test_dir,
              test_dir, test_dir, test_dir);
-    assert_int_equal(test_cli_run(args), 0);
-    snprintf(path, sizeof path, "%s/seed3one/report.json", test_dir);
-    json_object *one = json_object_from_file(path);
-    assert_non_null(one);
-    static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
+    json_object *one = run_for_report(args, "seed3one");
     for (int j = 0; j < 3; j++) {
         double r1 = stage_r2(one, 2, dofs[j]), r2 = stage_r2(r, 2, dofs[j]);
         print_message("seed 3 %-8s adapted r2: one pass %.4f, two %.4f\n", dofs[j], r1, r2);
@@ -165,14 +166,11 @@ static void a_second_pass_where_calibration_stopped_short(void **s)
 static void paper_mode_goes_on_past_a_diverging_replay(void **s)
 {
     (void)s;
-    char args[800], path[400];
+    char args[800];
     const char *twin = "models/data/twin";
     snprintf(args, sizeof args, "pipeline --target %s/target.csv --emg %s/emg.csv --kinematics "
              "%s/kinematics.csv --adapt paper --out %s/paper", twin, twin, twin, test_dir);
-    assert_int_equal(test_cli_run(args), 0);
-    snprintf(path, sizeof path, "%s/paper/report.json", test_dir);
-    json_object *r = json_object_from_file(path);
-    assert_non_null(r);
+    json_object *r = run_for_report(args, "paper");
     json_object *stages, *raw, *r2, *v;
     assert_true(json_object_object_get_ex(r, "stages", &stages));
     raw = json_object_array_get_idx(stages, 0);
@@ -180,7 +178,6 @@ static void paper_mode_goes_on_past_a_diverging_replay(void **s)
     assert_true(json_object_object_get_ex(r2, "shoulder", &v));
     assert_null(v); // diverged
     for (int j = 0; j < 3; j++) {
-        static const char *const dofs[3] = {"shoulder", "elbow", "wrist"};
         double ad = stage_r2(r, 2, dofs[j]);
         print_message("paper mode %-8s adapted r2 %.4f\n", dofs[j], ad);
         assert_true(ad > stage_r2(r, 1, dofs[j])); // adaptation still improves on calibration
