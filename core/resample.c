@@ -65,3 +65,29 @@ int msyn_resample_cubic(const double *t, const double *y, int n_in, const double
     free(m2);
     return rc;
 }
+
+double msyn_start_rate(const double *y, int stride, int n, double h, int window)
+{
+    int m = n < window ? n : window;
+    if (m < 3)
+        return (y[stride] - y[0]) / h;
+    // normal equations of y ~ a + b x + c x^2 at x = 0, 1, ..., m-1 (x in samples)
+    double S[5] = {0}, r[3] = {0};
+    for (int i = 0; i < m; i++) {
+        double p = 1.0, v = y[(size_t)i * (size_t)stride];
+        for (int k = 0; k < 5; k++, p *= i) {
+            S[k] += p;
+            if (k < 3)
+                r[k] += p * v;
+        }
+    }
+    double A[3][4] = {{S[0], S[1], S[2], r[0]}, {S[1], S[2], S[3], r[1]}, {S[2], S[3], S[4], r[2]}};
+    for (int c = 0; c < 3; c++) // Gaussian elimination; A is symmetric positive definite
+        for (int i = 0; i < 3; i++)
+            if (i != c) {
+                double f = A[i][c] / A[c][c];
+                for (int k = c; k < 4; k++)
+                    A[i][k] -= f * A[c][k];
+            }
+    return A[1][3] / A[1][1] / h;
+}

@@ -14,5 +14,11 @@ double msyn_spline_eval(const double *t, const double *y, const double *m2, int 
 /// Resample y(t) (n_in points) at t_out (n_out points): values y_out, derivatives dy_out (may be NULL).
 int msyn_resample_cubic(const double *t, const double *y, int n_in, const double *t_out, int n_out,
                         double *y_out, double *dy_out);
+/// Rate at the first of n uniform samples y[0], y[stride], ... (period h): the
+/// slope at t = 0 of the least-squares quadratic through the first min(n, window)
+/// samples (a Savitzky-Golay end-point derivative). Over 11 samples with 0.5 deg
+/// of noise at 100 Hz its SD is 18 deg/s, where the first difference's is 71.
+/// n >= 2; with 2 samples it is their difference.
+double msyn_start_rate(const double *y, int stride, int n, double h, int window);
 
 #endif

@@ -1,5 +1,6 @@
 #include "throw_sim.h"
 #include "kinematic_drive.h"
+#include "resample.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -91,11 +92,16 @@ void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int driven[3])
         sim->muscle_driven[j] = driven[j] != 0;
         msyn_skeleton_set_kinematic(sim->def.skeleton, sim->def.flexion_dof[j], !driven[j]);
     }
-    // the start pose: every DOF at its first target, the flexion rates from the
-    // first interval, then recorded
-    msyn_skeleton *sk = sim->def.skeleton;
+    // the start pose: every DOF at its first target; the flexion rates from a
+    // quadratic fit to the first 11 samples (a first difference of recorded
+    // angles carries their noise twice over one short period), then recorded
+    const msyn_throw_def *d = &sim->def;
+    msyn_skeleton *sk = d->skeleton;
     sim->cursor = sim->cursor_rate = 0;
-    targets(sim, 0, sim->def.target_time[0]);
+    targets(sim, 0, d->target_time[0]);
+    for (int j = 0; j < 3; j++)
+        sim->qd[d->flexion_dof[j]] = msyn_start_rate(d->target + j, 3, d->n_target,
+                                                     d->target_time[1] - d->target_time[0], 11);
     msyn_skeleton_set_pose(sk, sim->q, sim->qd);
     msyn_snapshot_save(sim->start, NULL);
     sim->sample = 0;

@@ -1,6 +1,6 @@
 // BVH parser and forward kinematics (CMU 124_01 and synthetic files), every
-// malformed-input message with its line number, rotation helpers and the
-// cubic-spline resampler.
+// malformed-input message with its line number, rotation helpers, the
+// cubic-spline resampler and the start-rate estimate.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -188,12 +188,36 @@ static void spline(void **s)
     assert_int_equal(msyn_resample_cubic(bad, y, 3, to, 1, yo, dy), MSYN_EINVAL);
 }
 
+// The start rate: exact on quadratics, the interpolating parabola's end slope
+// on 3 samples, and its noise over 11 samples as its header says.
+static void start_rate(void **s)
+{
+    (void)s;
+    const double three[6] = {1, 9, 5, 9, 2, 9}; // strided: 1, 5, 2
+    // (-3 y0 + 4 y1 - y2) / 2h: the parabola through them, at x = 0
+    assert_true(fabs(msyn_start_rate(three, 2, 3, 0.5, 11) - 7.5 / 0.5) < 1e-12);
+    const double two[2] = {1, 4};
+    assert_true(fabs(msyn_start_rate(two, 1, 2, 0.1, 11) - 30.0) < 1e-12);
+    double y[20], noise = 0.0;
+    for (int i = 0; i < 20; i++) // only the first 11 count
+        y[i] = i < 11 ? 1 + 2 * (0.01 * i) - 30 * (0.01 * i) * (0.01 * i) : 1e3;
+    assert_true(fabs(msyn_start_rate(y, 1, 20, 0.01, 11) - 2.0) < 1e-9);
+    for (int i = 0; i < 11; i++) { // the estimate is linear in y: SD^2 = sigma^2 sum w_i^2
+        double e[11] = {0};
+        e[i] = 1.0;
+        double w = msyn_start_rate(e, 1, 11, 1.0, 11);
+        noise += w * w;
+    }
+    noise = 0.5 * sqrt(noise) / 0.01; // 0.5 deg at 100 Hz, in deg/s
+    assert_true(noise > 17.0 && noise < 18.5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(cmu_file),   cmocka_unit_test(any_order_and_count),
         cmocka_unit_test(malformed),  cmocka_unit_test(rotations),
-        cmocka_unit_test(spline),
+        cmocka_unit_test(spline),     cmocka_unit_test(start_rate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
