@@ -18,7 +18,7 @@ typedef struct interval {
     const msyn_model *model;
     msyn_state *state;
     const msyn_adapt_options *opt;
-    const double *c_init, *c_prev;
+    const double *C_init, *c_init, *c_prev; // all of C_init, its row k, the previous choice
     int k;          // the interval being chosen
     double *r;      // residuals, and for Levenberg-Marquardt a trial and the Jacobian
     double period;
@@ -48,19 +48,35 @@ static int tracking_residuals(const interval *iv, int k, const double *q, double
     return m;
 }
 
+// Back to the start of interval iv->k. The first interval's c also sets the
+// muscles' start state (its steady state), as a replay of the adapted C(t) does.
+static void rewind_to_interval(interval *iv, const double *c)
+{
+    if (iv->k == 0)
+        msyn_throw_sim_reset(iv->sim, iv->model, iv->state, c, iv->opt->input);
+    else
+        msyn_throw_sim_restore(iv->sim, iv->state);
+}
+
 // Every residual of choosing c for interval iv->k: the tracking errors over the
-// horizon (from the saved snapshot), then the penalties' square roots. Returns
+// horizon (from the saved snapshot; c held, or following C_init's course from
+// it), then the penalties' square roots. Returns
 // how many (r has room for residual_capacity), or -1 if the simulation diverged.
 static int residuals(interval *iv, const double *c, double *r)
 {
     const msyn_adapt_options *o = iv->opt;
     int N = iv->model->n_synergies, m = 0;
-    msyn_throw_sim_restore(iv->sim, iv->state);
+    rewind_to_interval(iv, c);
     iv->evals++;
     double q[3];
     int last = iv->sim->def.n_target - 2, h_end = iv->k + (o->horizon > 1 ? o->horizon : 1) - 1;
+    double ck[32];
     for (int k = iv->k; k <= h_end && k <= last; k++) {
-        if (msyn_throw_sim_interval(iv->sim, iv->model, iv->state, c, o->input, q))
+        for (int i = 0; i < N; i++)
+            ck[i] = o->follow_init && k > iv->k
+                        ? fmin(1.0, fmax(0.0, c[i] + iv->C_init[(size_t)k * (size_t)N + (size_t)i] - iv->c_init[i]))
+                        : c[i];
+        if (msyn_throw_sim_interval(iv->sim, iv->model, iv->state, ck, o->input, q))
             return -1;
         m += tracking_residuals(iv, k, q, r + m);
     }
@@ -217,7 +233,7 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
     for (int i = 0; i < N; i++)
         lo[i] = 0.0, hi[i] = 1.0;
     int cap = residual_capacity(opt, N);
-    interval iv = {.sim = sim, .model = model, .state = state, .opt = opt,
+    interval iv = {.sim = sim, .model = model, .state = state, .opt = opt, .C_init = C_init,
                    .period = d->target_time[1] - d->target_time[0],
                    .r = malloc(sizeof(double) * (size_t)cap * (size_t)(N + 2))};
     nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
@@ -258,7 +274,7 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         memcpy(C_out + (size_t)k * (size_t)N, x, sizeof(double) * (size_t)N);
         res->cost += f;
         // advance for real with the chosen c
-        msyn_throw_sim_restore(sim, state);
+        rewind_to_interval(&iv, x);
         double q[3];
         if (msyn_throw_sim_interval(sim, model, state, x, opt->input, q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapt: diverged at t = %.3f s",

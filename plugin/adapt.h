@@ -7,7 +7,9 @@
 // error terms are summed at the ends of the next H intervals, c held over all
 // of them, and only the first is kept (receding horizon: with activation
 // dynamics in the loop, an excitation shows in the motion only after tens of
-// milliseconds). The paper's form is H = 1, w_rate = w_init = w_effort = 0,
+// milliseconds). Over the horizon c is held, or follows the extracted C's
+// course (follow_init: the forecast then knows that a burst is coming, where a
+// held c makes the interval brace for it early). The paper's form is H = 1, w_rate = w_init = w_effort = 0,
 // followed by the discrete activation filter; the rate
 // term damps the interval-by-interval tracking, the penalties keep C close to
 // the extracted synergies and cheap, and MSYN_INPUT_EXCITATION runs activation
@@ -32,6 +34,9 @@ typedef struct msyn_adapt_options {
     double w_effort;       ///< weight of ||c||^2
     double w_smooth;       ///< weight of ||c - c_previous||^2 (the previous interval's choice)
     int horizon;           ///< intervals looked ahead (1: the paper's one-step form)
+    /// Over the horizon, c follows C_init's course: interval k + i runs
+    /// c + C_init(k + i) - C_init(k), clamped to (0, 1) (0: c held throughout).
+    int follow_init;
     int dof_horizon[3];    ///< per DOF, the intervals its error counts over (0: all of horizon)
     double dof_weight[3];  ///< per DOF, the factor on its angle and rate errors (1, 1, 1)
     int squared;           ///< sum squared errors (in rad^2 / rad) instead of absolute ones

@@ -17,6 +17,7 @@
 #include "adapt.h"
 #include "calibrate.h"
 #include "arm_muscles.h"
+#include "resample.h"
 #include "skeleton_table.h"
 
 enum { T = 41, N = 3 };
@@ -139,6 +140,65 @@ static void both_solvers_find_the_known_coefficients(void **state)
     assert_true(e_lm < e_bq);
 }
 
+// Max |C - C*| after adapting C_init = C* over a 80 ms horizon: following
+// C_init's course, c = C* repeats the target over every horizon (zero error),
+// so it is kept; c held over the horizon cannot, and is pulled off it.
+static double c_error_over_a_horizon(rig *r, int follow_init)
+{
+    double C[T * N];
+    msyn_adapt_options o = options(MSYN_SOLVER_LEVENBERG_MARQUARDT);
+    o.horizon = 8;
+    o.follow_init = follow_init;
+    msyn_adapt_result res;
+    char err[256];
+    assert_int_equal(msyn_adapt(&r->sim, r->model, r->st, r->C_true, C, &o, &res, err, sizeof err), 0);
+    double e = 0.0;
+    for (int i = 0; i < (T - 1) * N; i++)
+        e = fmax(e, fabs(C[i] - r->C_true[i]));
+    return e;
+}
+
+static void a_horizon_that_follows_c_init_keeps_the_answer(void **state)
+{
+    rig *r = *state;
+    double follow = c_error_over_a_horizon(r, 1), held = c_error_over_a_horizon(r, 0);
+    print_message("horizon 8: max |c - c*| following C_init %.2e, c held %.2e\n", follow, held);
+    assert_true(follow < 1e-3);
+    assert_true(held > 10 * follow && held > 1e-2);
+}
+
+// A replay starts at the first recorded angles with rates from a quadratic
+// fit to the first samples, not from a first difference of noisy angles.
+static void the_start_rate_is_fitted_not_differenced(void **state)
+{
+    rig *r = *state;
+    double time[T], target[3 * T], rate[3] = {1.0, -2.0, 3.0};
+    for (int k = 0; k < T; k++) {
+        time[k] = 0.01 * k;
+        for (int j = 0; j < 3; j++) // a parabola through the start pose, +-0.5 deg of noise
+            target[3 * k + j] = r->start[j] + rate[j] * time[k] - 4.0 * time[k] * time[k] +
+                                (k % 2 ? 0.5 : -0.5) * M_PI / 180.0;
+    }
+    msyn_throw_def def = r->sim.def;
+    def.target_time = time;
+    def.target = target;
+    msyn_throw_sim sim;
+    char err[256];
+    assert_int_equal(msyn_throw_sim_init(&sim, &def, r->model, err, sizeof err), 0);
+    for (int j = 0; j < 3; j++) {
+        double w = dJointGetHingeAngleRate(r->sk->dof_joint[def.flexion_dof[j]]);
+        double fit = msyn_start_rate(target + j, 3, T, 0.01, 11);
+        double diff = (target[3 + j] - target[j]) / 0.01;
+        print_message("DOF %d start rate %.3f rad/s (true %.1f, first difference %.3f)\n", j, w,
+                      rate[j], diff);
+        assert_true(fabs(w - fit) < 1e-9);
+        // alternating noise is the estimate's worst case: measured 0.20 rad/s off, 1.7 differenced
+        assert_true(fabs(w - rate[j]) < 0.25 && fabs(diff - rate[j]) > 5 * fabs(w - rate[j]));
+    }
+    msyn_throw_sim_free(&sim);
+    msyn_throw_sim_set_driven(&r->sim, (const int[3]){1, 1, 1}); // the rig's own start again
+}
+
 static void restoring_gives_the_same_bytes(void **state)
 {
     rig *r = *state;
@@ -245,6 +305,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(both_solvers_find_the_known_coefficients),
         cmocka_unit_test(restoring_gives_the_same_bytes),
+        cmocka_unit_test(a_horizon_that_follows_c_init_keeps_the_answer),
+        cmocka_unit_test(the_start_rate_is_fitted_not_differenced),
         cmocka_unit_test(levenberg_marquardt_needs_squared_errors),
         cmocka_unit_test(bad_options_are_refused),
         cmocka_unit_test(throw_cost_weighs_each_dof),
