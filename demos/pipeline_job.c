@@ -575,7 +575,7 @@ static void print_table(const inputs *in, const msyn_pipeline_result *res, const
     }
     if (res->n_stages == 3)
         printf("C(t) correlation adapted vs extracted: %.3f; calibration + adaptation passes "
-               "kept: %d of %d; total %.2f s\n", res->c_correlation, res->passes,
+               "kept: %d (at most %d); total %.2f s\n", res->c_correlation, res->passes,
                job->options.passes, res->total_seconds);
 }
 

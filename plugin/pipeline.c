@@ -27,6 +27,7 @@ msyn_pipeline_options msyn_default_pipeline_options(void)
     o.adapt.filter = 0;
     o.adapt.squared = 1;
     o.adapt.horizon = 12;
+    o.adapt.follow_init = 1;
     o.adapt.dof_horizon[2] = 6;
     o.adapt.w_rate = 0.5;
     o.adapt.w_init = 0.02;
@@ -36,11 +37,13 @@ msyn_pipeline_options msyn_default_pipeline_options(void)
     // the inverse-dynamics fit reach r2 >= 0.95 at a fifth of the 1500 default
     o.calibrate.max_evals = 300;
     o.balance_dofs = 1;
-    // a second pass (calibration on the adapted C, adaptation again) helps
-    // where the first calibration stopped short (seed 3: 0.949 / 0.958 / 0.994
-    // -> 0.974 / 0.973 / 0.994); a third adds little (0.977 / 0.972 / 0.995)
-    o.passes = 2;
+    // further passes (calibration on the adapted C, adaptation again) while
+    // they pay: on the twins the second lowers the error by 4-9% and is the
+    // last; on the CMU pitch, whose extracted C misleads the first calibration,
+    // the second to fourth lower it by 46%, 27%, 26%, the fifth by 2%
+    o.passes = MSYN_PIPELINE_MAX_PASSES;
     o.refine_calibrate_evals = 150;
+    o.refine_min_gain = 0.1;
     return o;
 }
 
@@ -82,10 +85,11 @@ static void store_params(const msyn_model *model, msyn_param_set *ps)
     }
 }
 
-// Further passes (opt->passes in all): calibrate again on the adapted C(t),
-// then adapt again from the extracted C (the penalty keeps pulling toward it)
-// with those muscles. A pass is kept while it lowers the weighted whole-throw
-// error of the adapted replay; else the model and C go back to the pass before.
+// Further passes (opt->passes in all, at most): calibrate again on the adapted
+// C(t), then adapt again from the extracted C (the penalty keeps pulling toward
+// it) with those muscles. A pass is kept if it lowers the weighted whole-throw
+// error of the adapted replay, else the model and C go back to the pass before;
+// the next is tried only after one that lowered it by refine_min_gain or more.
 static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
                   const msyn_pipeline_input *in, const msyn_pipeline_options *opt,
                   const msyn_calibrate_options *co, const msyn_adapt_options *ao, const int *dof,
@@ -129,6 +133,8 @@ static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
         memcpy(res->C_adapted, C, c_bytes);
         res->pass_cost[pass] = cost;
         res->passes = pass + 1;
+        if (cost > (1.0 - opt->refine_min_gain) * res->pass_cost[pass - 1])
+            break; // kept, but the passes have stopped paying
     }
     store_params(model, &res->calibrated);
     free(C), free(q), free(kept);
@@ -159,6 +165,9 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     res->n_target = T;
     res->n_synergies = N;
     msyn_param_set_copy(&res->calibrated, in->params);
+    if (!(opt->refine_min_gain >= 0.0 && opt->refine_min_gain < 1.0))
+        return msyn_fail(err, n, MSYN_EINVAL, "pipeline: refine_min_gain %g is not in [0, 1)",
+                         opt->refine_min_gain);
     int dof[MSYN_PARAMS_MAX_MUSCLES];
     int rc = muscle_dofs(in, dof, err, n);
     dJointID hinge[3];

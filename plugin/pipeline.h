@@ -44,12 +44,14 @@ typedef struct msyn_pipeline_options {
     /// moves little is not traded for one that moves much. 0: the stages' own
     /// dof_weight, as given.
     int balance_dofs;
-    /// Calibration + adaptation passes (1: once). Each further pass calibrates
-    /// again on the adapted C(t) (refine_calibrate_evals rollouts, from the
-    /// muscles so far) and adapts again from the extracted C with them; it is
-    /// kept while it lowers the weighted whole-throw error.
+    /// Calibration + adaptation passes, at most (1: once). Each further pass
+    /// calibrates again on the adapted C(t) (refine_calibrate_evals rollouts,
+    /// from the muscles so far) and adapts again from the extracted C with them;
+    /// it is kept if it lowers the weighted whole-throw error, and the next one
+    /// is tried only if it lowered it by at least refine_min_gain (a fraction).
     int passes;
     int refine_calibrate_evals;
+    double refine_min_gain;
 } msyn_pipeline_options;
 
 /// One stage's outcome.
