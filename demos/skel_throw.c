@@ -18,6 +18,13 @@ static void ball_after(void *ctx)
 {
     msyn_skel_throw *s = ctx;
     msyn_ball_after_step(&s->ball);
+    if (s->held && s->n_held < s->held_cap && s->ball.grip) {
+        const dReal *p = dBodyGetPosition(s->ball.body), *v = dBodyGetLinearVel(s->ball.body);
+        double *row = s->held + 7 * s->n_held++;
+        row[0] = s->ball.time + s->sim.def.dt;
+        for (int i = 0; i < 3; i++)
+            row[1 + i] = p[i], row[4 + i] = v[i];
+    }
 }
 
 void msyn_skel_throw_free(msyn_skel_throw *s)
@@ -128,7 +135,8 @@ static int rollout(msyn_skel_throw *s, const msyn_skel_throw_change *c, const ms
         }
     }
     double t = s->target_time[nt - 1];
-    long steps = lround(s->after / dt), every = lround(0.01 / dt); // the flight sampled every 10 ms
+    // a ball still held at the end never flies: no flight to simulate
+    long steps = bd->release_time > t ? 0 : lround(s->after / dt), every = lround(0.01 / dt); // the flight sampled every 10 ms
     if (every < 1)
         every = 1;
     for (long i = 0; !rc && i < steps && !s->ball.report.landed; i++, t += dt) {
@@ -305,6 +313,15 @@ int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t n)
     return rc;
 }
 
+// RMS of the last rollout's C(t) - recorded C(t).
+static double change_rms(const msyn_skel_throw *s)
+{
+    double d2 = 0;
+    for (int i = 0; i < s->n_target * s->n_syn; i++)
+        d2 += (s->C[i] - s->C0[i]) * (s->C[i] - s->C0[i]);
+    return sqrt(d2 / (s->n_target * s->n_syn));
+}
+
 int msyn_skel_throw_eval(msyn_skel_throw *s, const msyn_skel_throw_change *c, double release_time,
                          double target_distance, msyn_skel_throw_result *r)
 {
@@ -315,10 +332,7 @@ int msyn_skel_throw_eval(msyn_skel_throw *s, const msyn_skel_throw_change *c, do
     r->cost = NAN; // set by a fit
     r->evaluations = 1;
     int rc = rollout(s, c, &bd, r, NULL, NULL);
-    double d2 = 0;
-    for (int i = 0; i < s->n_target * s->n_syn; i++)
-        d2 += (s->C[i] - s->C0[i]) * (s->C[i] - s->C0[i]);
-    r->c_change_rms = sqrt(d2 / (s->n_target * s->n_syn));
+    r->c_change_rms = change_rms(s);
     return rc;
 }
 
@@ -333,6 +347,9 @@ typedef struct fit_ctx {
     msyn_skel_throw *s;
     double D;
     msyn_skel_throw_result trial, best;
+    // stage 2's best predicted throw: its C(t), release time and cost
+    msyn_skel_throw_change pred_change;
+    double pred_release, pred_cost, release_lo;
 } fit_ctx;
 
 // A throw's landing point: distance from the target centre (origin + D
@@ -398,13 +415,37 @@ static double scaled_cost(unsigned nx, const double *x, double *grad, void *data
     return trial(f, &c, x[N], 0.002 * change, 0.0) ? 1e6 : f->trial.cost;
 }
 
-// Stage 2, x = per synergy and burst (onset, length), then the release time:
-// the trial's cost, C(t)'s change from the recorded one as its mean square.
+// Distance from the target centre at which a ball let go at p with velocity v
+// lands. ODE's step (v += g dt, then x += v dt) traces z = z0 + (vz + g dt / 2)
+// tau + g tau^2 / 2: the mat's top where that crossing is over the mat, else the ground.
+static double predicted_error(const fit_ctx *f, const double *p, const double *v, double g)
+{
+    const msyn_ball_def *bd = &f->s->ball_def;
+    double dt = f->s->sim.def.dt, b = v[2] + 0.5 * g * dt;
+    double cx = bd->origin[0] + f->D * bd->direction[0], cy = bd->origin[1] + f->D * bd->direction[1];
+    double e = INFINITY;
+    for (int on_mat = 1; on_mat >= 0; on_mat--) {
+        double c = p[2] - bd->radius - (on_mat ? bd->target_height : 0.0);
+        double disc = b * b - 2.0 * g * c;
+        double tau = c > 0.0 && disc >= 0.0 ? (-b - sqrt(disc)) / g : 0.0;
+        e = hypot(p[0] + v[0] * tau - cx, p[1] + v[1] * tau - cy);
+        if (!on_mat || e <= bd->target_radius)
+            break;
+    }
+    return e;
+}
+
+// Stage 2, x = per synergy and burst (onset, length). One rollout that never
+// lets the ball go, its state after every step kept; each step's release is
+// predicted as free flight and the best one taken (the release time is solved
+// for, not searched). Cost as a trial's: the predicted error^2 / (10 cm)^2 +
+// C(t)'s mean squared change / 100 + effort / 100.
 static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
 {
-    (void)grad;
+    (void)grad, (void)nx;
     fit_ctx *f = data;
-    int N = f->s->n_syn;
+    msyn_skel_throw *s = f->s;
+    int N = s->n_syn;
     msyn_skel_throw_change c = msyn_skel_throw_recorded();
     c.bursts = 1;
     for (int j = 0; j < N; j++)
@@ -412,7 +453,26 @@ static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
             c.burst_on[j][b] = x[2 * (j * MSYN_ST_BURSTS + b)];
             c.burst_len[j][b] = x[2 * (j * MSYN_ST_BURSTS + b) + 1];
         }
-    return trial(f, &c, x[nx - 1], 0.0, 0.01) ? 1e6 : f->trial.cost;
+    msyn_ball_def bd = s->ball_def;
+    bd.release_time = 1e9;
+    s->n_held = 0;
+    if (rollout(s, &c, &bd, NULL, NULL, NULL))
+        return 1e6;
+    dVector3 g;
+    dWorldGetGravity(s->sk->world, g);
+    double best = INFINITY, t_best = 0.0;
+    for (int i = 0; i < s->n_held; i++) {
+        const double *row = s->held + 7 * i;
+        double e = row[0] >= f->release_lo ? predicted_error(f, row + 1, row + 4, g[2]) : INFINITY;
+        if (e < best)
+            best = e, t_best = row[0];
+    }
+    if (!isfinite(best))
+        return 1e6;
+    double d = change_rms(s), cost = best * best / 0.01 + 0.01 * d * d + 0.01 * effort(s);
+    if (cost < f->pred_cost)
+        f->pred_cost = cost, f->pred_change = c, f->pred_release = t_best - 0.5 * s->sim.def.dt;
+    return cost;
 }
 
 // Stage 1: BOBYQA over gains, shifts and the release time from the best of a
@@ -476,28 +536,40 @@ static int fit_scaled(fit_ctx *f)
 static int fit_bursts(fit_ctx *f)
 {
     msyn_skel_throw *s = f->s;
-    int N = s->n_syn, nx = 2 * N * MSYN_ST_BURSTS + 1;
+    int N = s->n_syn, nx = 2 * N * MSYN_ST_BURSTS;
     double T = s->target_time[s->n_target - 1];
-    double x[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1], lo[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1],
-        hi[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1];
-    for (int i = 0; i + 1 < nx; i += 2) {
+    double x[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS], lo[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS],
+        hi[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS];
+    for (int i = 0; i < nx; i += 2) {
         x[i] = fmin(T, 0.4 + 0.05 * i), lo[i] = 0.0, hi[i] = T; // onsets spread over the throw
         x[i + 1] = 0.1, lo[i + 1] = 0.0, hi[i + 1] = 0.8;
     }
-    x[nx - 1] = s->release0, lo[nx - 1] = fmax(0.0, s->release0 - 0.3), hi[nx - 1] = T;
+    s->held_cap = (s->n_target - 1) * s->sim.steps_per_sample;
+    s->held = malloc(sizeof(double) * 7 * (size_t)s->held_cap);
     nlopt_opt o = nlopt_create(NLOPT_GN_CRS2_LM, (unsigned)nx);
-    if (!o)
+    if (!o || !s->held) {
+        nlopt_destroy(o);
+        free(s->held);
+        s->held = NULL;
         return MSYN_ENOMEM;
+    }
+    f->pred_cost = INFINITY;
+    f->release_lo = fmax(0.0, s->release0 - 0.3);
     nlopt_srand(1);
     nlopt_set_lower_bounds(o, lo);
     nlopt_set_upper_bounds(o, hi);
     nlopt_set_min_objective(o, burst_cost, f);
     nlopt_set_population(o, 400);
-    nlopt_set_stopval(o, 0.25); // landing error^2 / (10 cm)^2 + penalties: ~5 cm
+    nlopt_set_stopval(o, 0.25); // predicted landing error^2 / (10 cm)^2 + penalties: ~5 cm
     nlopt_set_maxeval(o, 8000);
     double fx;
     nlopt_optimize(o, x, &fx);
     nlopt_destroy(o);
+    free(s->held);
+    s->held = NULL;
+    // the best predicted throw, simulated with its release
+    if (isfinite(f->pred_cost))
+        trial(f, &f->pred_change, f->pred_release, 0.0, 0.01);
     return 0;
 }
 

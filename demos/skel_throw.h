@@ -76,6 +76,10 @@ typedef struct msyn_skel_throw {
     double after;             ///< s of flight simulated after the throw's last sample
     double release0;          ///< the recorded throw's release: its peak hand speed (s)
     int evaluations;
+    /// A fit's scratch: while held (and this is not NULL), the ball's state
+    /// (t, x, y, z, vx, vy, vz) after each step, at most held_cap rows.
+    double *held;
+    int n_held, held_cap;
     /// Optional: called at every sample of a throw (10 ms) and of the flight after it.
     void (*on_sample)(void *ctx, const struct msyn_skel_throw *s, double t);
     void *sample_ctx;
