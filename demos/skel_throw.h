@@ -9,7 +9,9 @@
 // release, and on effort); where that cannot reach the target, C(t) made anew
 // of full-drive bursts, two per synergy (NLopt CRS2, global: the form the
 // fastest throws take; cost as above with the change from the recorded C(t)
-// as its mean square). Used by `msyn throw`, its test and benchmark.
+// as its mean square), each rollout's release time solved, not searched: the
+// held ball's state after every step, each step's release predicted as free
+// flight, the best taken. Used by `msyn throw`, its test and benchmark.
 #ifndef MSYN_SKEL_THROW_H
 #define MSYN_SKEL_THROW_H
 
