@@ -530,6 +530,7 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
         json_object_array_add(hz, json_object_new_int(ao->dof_horizon[j] > 0 && ao->dof_horizon[j] < h
                                                           ? ao->dof_horizon[j] : h));
     json_object_object_add(a, "horizon_intervals", hz);
+    json_object_object_add(a, "horizon_follows_c_init", json_object_new_boolean(ao->follow_init));
     json_object_object_add(a, "dof_weights", aw);
     json_object_object_add(a, "passes", json_object_new_int(res->passes));
     json_object *pc = json_object_new_array();

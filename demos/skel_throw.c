@@ -135,8 +135,8 @@ static int rollout(msyn_skel_throw *s, const msyn_skel_throw_change *c, const ms
         }
     }
     double t = s->target_time[nt - 1];
-    // a ball still held at the end never flies: no flight to simulate
-    long steps = bd->release_time > t ? 0 : lround(s->after / dt), every = lround(0.01 / dt); // the flight sampled every 10 ms
+    // a ball held past the flight's end never flies: no flight to simulate
+    long steps = bd->release_time > t + s->after ? 0 : lround(s->after / dt), every = lround(0.01 / dt); // the flight sampled every 10 ms
     if (every < 1)
         every = 1;
     for (long i = 0; !rc && i < steps && !s->ball.report.landed; i++, t += dt) {
@@ -531,8 +531,10 @@ static int fit_scaled(fit_ctx *f)
 }
 
 // Stage 2: C(t) made anew of bursts, CRS2 (global, seeded: the same search
-// every run) over their onsets in the throw, lengths up to 0.8 s and the
-// release time, until the ball lands within ~5 cm or the budget is spent.
+// every run) over their onsets in the throw and lengths up to 0.8 s, each
+// rollout's release time solved (burst_cost), until the predicted landing is
+// within ~5 cm or the budget is spent; then the best predicted throw is
+// simulated (if it does not land, stage 1's throw stands).
 static int fit_bursts(fit_ctx *f)
 {
     msyn_skel_throw *s = f->s;

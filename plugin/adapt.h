@@ -35,7 +35,7 @@ typedef struct msyn_adapt_options {
     double w_smooth;       ///< weight of ||c - c_previous||^2 (the previous interval's choice)
     int horizon;           ///< intervals looked ahead (1: the paper's one-step form)
     /// Over the horizon, c follows C_init's course: interval k + i runs
-    /// c + C_init(k + i) - C_init(k), clamped to (0, 1) (0: c held throughout).
+    /// c + C_init(k + i) - C_init(k), clamped to [0, 1] (0: c held throughout).
     int follow_init;
     int dof_horizon[3];    ///< per DOF, the intervals its error counts over (0: all of horizon)
     double dof_weight[3];  ///< per DOF, the factor on its angle and rate errors (1, 1, 1)

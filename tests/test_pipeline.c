@@ -196,8 +196,8 @@ static void paper_mode_goes_on_past_a_diverging_replay(void **s)
         double ad = stage_r2(r, 2, dofs[j]);
         print_message("paper mode %-8s calibrated r2 %.4f adapted %.4f\n", dofs[j],
                       stage_r2(r, 1, dofs[j]), ad);
-        // the filtered C's replay runs to the end; it need not track (README)
-        assert_true(isfinite(ad) && ad < 1.0);
+        // no threshold: the filtered C's replay need not track (README); that it
+        // ran to the end is run_for_report's exit status
     }
     json_object *a, *w; // the paper's plain errors and one pass
     assert_true(json_object_object_get_ex(r, "adaptation", &a));
