@@ -136,7 +136,8 @@ static int rollout(msyn_skel_throw *s, const msyn_skel_throw_change *c, const ms
     }
     double t = s->target_time[nt - 1];
     // a ball held past the flight's end never flies: no flight to simulate
-    long steps = bd->release_time > t + s->after ? 0 : lround(s->after / dt), every = lround(0.01 / dt); // the flight sampled every 10 ms
+    long steps = bd->release_time > t + s->after ? 0 : lround(s->after / dt);
+    long every = lround(0.01 / dt); // the flight sampled every 10 ms
     if (every < 1)
         every = 1;
     for (long i = 0; !rc && i < steps && !s->ball.report.landed; i++, t += dt) {
@@ -352,14 +353,19 @@ typedef struct fit_ctx {
     double pred_release, pred_cost, release_lo;
 } fit_ctx;
 
-// A throw's landing point: distance from the target centre (origin + D
-// direction), and along the direction from the origin (m).
-static double landing_error(const fit_ctx *f, const msyn_skel_throw_result *r)
+// Horizontal distance of (x, y) from the target centre, origin + D direction (m).
+static double from_target(const fit_ctx *f, double x, double y)
 {
     const msyn_ball_def *bd = &f->s->ball_def;
-    const double *p = r->report.landing_point;
-    return hypot(p[0] - bd->origin[0] - f->D * bd->direction[0],
-                 p[1] - bd->origin[1] - f->D * bd->direction[1]);
+    return hypot(x - bd->origin[0] - f->D * bd->direction[0],
+                 y - bd->origin[1] - f->D * bd->direction[1]);
+}
+
+// A throw's landing point: distance from the target centre, and along the
+// direction from the origin (m).
+static double landing_error(const fit_ctx *f, const msyn_skel_throw_result *r)
+{
+    return from_target(f, r->report.landing_point[0], r->report.landing_point[1]);
 }
 
 static double landing_ahead(const fit_ctx *f, const msyn_skel_throw_result *r)
@@ -384,16 +390,25 @@ static double effort(const msyn_skel_throw *s)
     return e / (s->n_target * MSYN_ST_MUSCLES);
 }
 
+// The bursts' weight on C(t)'s mean squared change from the recorded C(t).
+static const double burst_w_change = 0.01;
+
+// A fit's cost of the last rollout landing e from the target centre: e^2 / (10 cm)^2
+// + penalty + w_change mean (C - recorded C)^2 + effort / 100.
+static double fit_cost(const msyn_skel_throw *s, double e, double penalty, double w_change)
+{
+    double d = change_rms(s);
+    return e * e / 0.01 + penalty + w_change * d * d + 0.01 * effort(s);
+}
+
 // Throw the change c released at t_release: 1 if it diverged or never landed,
-// else 0 with its cost (landing error^2 / (10 cm)^2 + penalty + w_change mean
-// (C - recorded C)^2 + effort / 100) in f->trial, which becomes f->best if cheaper.
+// else 0 with its fit_cost in f->trial, which becomes f->best if cheaper.
 static int trial(fit_ctx *f, const msyn_skel_throw_change *c, double t_release, double penalty,
                  double w_change)
 {
     if (msyn_skel_throw_eval(f->s, c, t_release, f->D, &f->trial) || !f->trial.report.landed)
         return 1;
-    double e = landing_error(f, &f->trial), d = f->trial.c_change_rms;
-    f->trial.cost = e * e / 0.01 + penalty + w_change * d * d + 0.01 * effort(f->s);
+    f->trial.cost = fit_cost(f->s, landing_error(f, &f->trial), penalty, w_change);
     if (f->trial.cost < f->best.cost)
         f->best = f->trial;
     return 0;
@@ -416,19 +431,17 @@ static double scaled_cost(unsigned nx, const double *x, double *grad, void *data
 }
 
 // Distance from the target centre at which a ball let go at p with velocity v
-// lands. ODE's step (v += g dt, then x += v dt) traces z = z0 + (vz + g dt / 2)
-// tau + g tau^2 / 2: the mat's top where that crossing is over the mat, else the ground.
+// lands (gravity g > 0 down). ODE's step (v -= g dt, then x += v dt) traces
+// the parabola of a ball rising at vz - g dt / 2: to the mat's top where that
+// crossing is over the mat, else to the ground.
 static double predicted_error(const fit_ctx *f, const double *p, const double *v, double g)
 {
     const msyn_ball_def *bd = &f->s->ball_def;
-    double dt = f->s->sim.def.dt, b = v[2] + 0.5 * g * dt;
-    double cx = bd->origin[0] + f->D * bd->direction[0], cy = bd->origin[1] + f->D * bd->direction[1];
-    double e = INFINITY;
+    double vz = v[2] - 0.5 * g * f->s->sim.def.dt, e = INFINITY;
     for (int on_mat = 1; on_mat >= 0; on_mat--) {
-        double c = p[2] - bd->radius - (on_mat ? bd->target_height : 0.0);
-        double disc = b * b - 2.0 * g * c;
-        double tau = c > 0.0 && disc >= 0.0 ? (-b - sqrt(disc)) / g : 0.0;
-        e = hypot(p[0] + v[0] * tau - cx, p[1] + v[1] * tau - cy);
+        double z0 = p[2] - bd->radius - (on_mat ? bd->target_height : 0.0);
+        double tau = msyn_ball_fall_time(z0, vz, g);
+        e = from_target(f, p[0] + v[0] * tau, p[1] + v[1] * tau);
         if (!on_mat || e <= bd->target_radius)
             break;
     }
@@ -463,13 +476,13 @@ static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
     double best = INFINITY, t_best = 0.0;
     for (int i = 0; i < s->n_held; i++) {
         const double *row = s->held + 7 * i;
-        double e = row[0] >= f->release_lo ? predicted_error(f, row + 1, row + 4, g[2]) : INFINITY;
+        double e = row[0] >= f->release_lo ? predicted_error(f, row + 1, row + 4, -g[2]) : INFINITY;
         if (e < best)
             best = e, t_best = row[0];
     }
     if (!isfinite(best))
         return 1e6;
-    double d = change_rms(s), cost = best * best / 0.01 + 0.01 * d * d + 0.01 * effort(s);
+    double cost = fit_cost(s, best, 0.0, burst_w_change);
     if (cost < f->pred_cost)
         f->pred_cost = cost, f->pred_change = c, f->pred_release = t_best - 0.5 * s->sim.def.dt;
     return cost;
@@ -571,7 +584,7 @@ static int fit_bursts(fit_ctx *f)
     s->held = NULL;
     // the best predicted throw, simulated with its release
     if (isfinite(f->pred_cost))
-        trial(f, &f->pred_change, f->pred_release, 0.0, 0.01);
+        trial(f, &f->pred_change, f->pred_release, 0.0, burst_w_change);
     return 0;
 }
 

@@ -72,10 +72,10 @@ static int residuals(interval *iv, const double *c, double *r)
     int last = iv->sim->def.n_target - 2, h_end = iv->k + (o->horizon > 1 ? o->horizon : 1) - 1;
     double ck[32];
     for (int k = iv->k; k <= h_end && k <= last; k++) {
+        const double *ci = iv->C_init + (size_t)k * (size_t)N; // C_init's course from c
         for (int i = 0; i < N; i++)
-            ck[i] = o->follow_init && k > iv->k
-                        ? fmin(1.0, fmax(0.0, c[i] + iv->C_init[(size_t)k * (size_t)N + (size_t)i] - iv->c_init[i]))
-                        : c[i];
+            ck[i] = o->follow_init && k > iv->k ? fmin(1.0, fmax(0.0, c[i] + ci[i] - iv->c_init[i]))
+                                                : c[i];
         if (msyn_throw_sim_interval(iv->sim, iv->model, iv->state, ck, o->input, q))
             return -1;
         m += tracking_residuals(iv, k, q, r + m);

@@ -4,12 +4,12 @@
 //   sum_k w_k (|q_k - q_dk| + w_rate T |qdot_k - qdot_dk|)      (w_k: dof_weight)
 //   + w_init ||c - c_init||^2 + w_effort ||c||^2 + w_smooth ||c - c_prev||^2,
 // then the world advances with the chosen c. With a horizon of H intervals the
-// error terms are summed at the ends of the next H intervals, c held over all
-// of them, and only the first is kept (receding horizon: with activation
-// dynamics in the loop, an excitation shows in the motion only after tens of
-// milliseconds). Over the horizon c is held, or follows the extracted C's
-// course (follow_init: the forecast then knows that a burst is coming, where a
-// held c makes the interval brace for it early). The paper's form is H = 1, w_rate = w_init = w_effort = 0,
+// error terms are summed at the ends of the next H intervals and only the first
+// is kept (receding horizon: with activation dynamics in the loop, an
+// excitation shows in the motion only after tens of milliseconds); over them c
+// is held, or follows the extracted C's course (follow_init: the forecast then
+// knows that a burst is coming, where a held c makes the interval brace for it
+// early). The paper's form is H = 1, w_rate = w_init = w_effort = 0,
 // followed by the discrete activation filter; the rate
 // term damps the interval-by-interval tracking, the penalties keep C close to
 // the extracted synergies and cheap, and MSYN_INPUT_EXCITATION runs activation

@@ -120,6 +120,11 @@ void msyn_ball_destroy(msyn_ball *ball)
     memset(ball, 0, sizeof *ball);
 }
 
+double msyn_ball_fall_time(double z0, double vz, double g)
+{
+    return z0 > 0.0 && g > 0.0 ? (vz + sqrt(vz * vz + 2.0 * g * z0)) / g : 0.0;
+}
+
 int msyn_ball_release(msyn_ball *ball, double t)
 {
     if (!ball->grip || ball->report.release_count)
@@ -167,9 +172,7 @@ void msyn_ball_before_step(msyn_ball *ball, double t)
         double zs = (ball->touched & 2 ? d->target_height : 0.0) + d->radius;
         dVector3 gv;
         dWorldGetGravity(ball->world, gv);
-        double g = -gv[2], z0 = p[2] - zs, vz = v[2], tau = 0.0;
-        if (z0 > 0.0 && g > 0.0)
-            tau = (vz + sqrt(vz * vz + 2.0 * g * z0)) / g;
+        double tau = msyn_ball_fall_time(p[2] - zs, v[2], -gv[2]);
         r->landed = 1;
         r->landed_on_target = (ball->touched & 2) != 0;
         r->landing_time_s = ball->prev_time + tau;

@@ -73,6 +73,9 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
                      char *err, size_t err_len);
 /// Destroy what create made (the world and hand stay).
 void msyn_ball_destroy(msyn_ball *ball);
+/// Time (s) a ball z0 above a surface, rising at vz, takes to fall to it in free
+/// flight under gravity g > 0 (the later root of the parabola); 0 if not above it.
+double msyn_ball_fall_time(double z0, double vz, double g);
 /// Release now (time t); MSYN_EINVAL if already released.
 int msyn_ball_release(msyn_ball *ball, double t);
 /// Before dWorldStep at time t: the release rule, then collisions.

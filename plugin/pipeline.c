@@ -61,9 +61,9 @@ static void score(msyn_stage *s, const char *name, const double *target, int n, 
 // angles (each SD at least a tenth of the mean, so a DOF that hardly moves does
 // not swamp the others); squared errors are then weighed by mean SD / SD_j,
 // half way (in log terms) between plain errors and r^2's 1 / SD_j^2. Measured
-// (README): against plain errors better on every DOF of seeds 1-3 and of the
-// CMU pitch; the full 1 / SD_j trades the others for a DOF that cannot be
-// tracked (the pitch's shoulder: its elbow 0.95 -> 0.35).
+// when introduced (README): against plain errors as good or better on every
+// DOF of seeds 1-3 and of the CMU pitch; the full 1 / SD_j^2 trades the others
+// for a DOF that cannot be tracked (the pitch's shoulder: its elbow 0.95 -> 0.35).
 static void balanced_weights(const double *target, int n, double w[3])
 {
     double sd[3], mean = 0;

@@ -136,7 +136,7 @@ static void both_solvers_find_the_known_coefficients(void **state)
                   q_bq, c_bq, e_bq);
     assert_true(q_lm < 0.01); // measured 5e-5 deg, |c - c*| 1.4e-3
     assert_true(c_lm < 0.01);
-    assert_true(q_bq < 0.05); // 0.01 deg, but c wanders (0.4): BOBYQA stops on its trust region
+    assert_true(q_bq < 0.05); // 0.01 deg, but c wanders (0.57): BOBYQA stops on its trust region
     assert_true(e_lm < e_bq);
 }
 
