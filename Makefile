@@ -1,6 +1,7 @@
 # msyn — muscle-synergy control for ODE.
 #   make              library (static + shared) and the msyn CLI into build/
-#   make test         build and run every test (cmocka), then the embed example
+#   make test         build and run every test (cmocka), and two programs built
+#                     against a staged install (C11 and C++17)
 #   make demo         the main job on the bundled data, output under out/
 #   make bench        benchmarks, figures in build/bench.json
 #   make install PREFIX=/usr/local
@@ -17,7 +18,10 @@ PKGS     := libode-dev libnlopt-dev libccd-dev libcmocka-dev pkg-config \
 PC_LIBS  := ode nlopt ccd cmocka lapacke openblas json-c cairo plplot
 
 PREFIX   ?= /usr/local
-VERSION  := 0.1.0
+# The version is the one models/msyn.h declares; the SONAME carries its major.
+version_part = $(shell sed -n 's/^\#define MSYN_VERSION_$(1) \([0-9]*\)$$/\1/p' models/msyn.h)
+SOVER    := $(call version_part,MAJOR)
+VERSION  := $(SOVER).$(call version_part,MINOR).$(call version_part,PATCH)
 BUILD    := build
 ifeq ($(SANITIZE),1)
 BUILD    := build/san
@@ -34,7 +38,7 @@ SANFLAGS := -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer 
 endif
 OPT      ?= -O2
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Werror=implicit-function-declaration
-CFLAGS   += $(OPT) -g -fPIC $(WARN) -D_DEFAULT_SOURCE $(SANFLAGS) \
+CFLAGS   += $(OPT) -g -fPIC -fvisibility=hidden $(WARN) -D_DEFAULT_SOURCE $(SANFLAGS) \
             -Icore -Iplugin -Imodels -Idemos
 LDFLAGS  += $(SANFLAGS)
 
@@ -43,14 +47,19 @@ CLI_SRC  := $(wildcard demos/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard tests/bench/*.c)
 HEADERS  := $(wildcard core/*.h plugin/*.h models/*.h)
+# The installed API: every library header but the CLI's file helpers, which
+# stay internal (not installed, hidden in libmsyn.so). models/msyn.h includes all.
+INTERNAL_HEADERS := core/atomic_write.h core/csv_table.h core/text_file.h plugin/json_file.h
+PUBLIC_HEADERS := $(filter-out $(INTERNAL_HEADERS),$(HEADERS))
 
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_LIB_OBJ := $(filter-out $(BUILD)/obj/demos/msyn.o,$(CLI_OBJ))
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH    := $(BUILD)/bench/bench
+INSTALLED:= $(BUILD)/installed/embed $(BUILD)/installed/api_cpp
 
-.PHONY: all deps test demo bench install clean data fuzz fuzz-run valgrind
+.PHONY: all deps test demo bench install clean data fuzz fuzz-run valgrind FORCE
 .SECONDARY: # keep test objects between runs
 all: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
 
@@ -98,9 +107,21 @@ $(BUILD)/libmsyn.a: $(LIB_OBJ)
 	@echo "  AR      $@"
 	@ar rcs $@ $^
 
+# libmsyn.so.VERSION with SONAME libmsyn.so.SOVER; libmsyn.so links to it.
 $(BUILD)/libmsyn.so: $(LIB_OBJ)
 	@echo "  LD      $@"
-	@$(CC) -shared $(LDFLAGS) -o $@ $^ $(PKG_LIBS)
+	@$(CC) -shared -Wl,-soname,libmsyn.so.$(SOVER) $(LDFLAGS) -o $@.$(VERSION) $^ $(PKG_LIBS)
+	@ln -sf libmsyn.so.$(VERSION) $@.$(SOVER)
+	@ln -sf libmsyn.so.$(VERSION) $@
+
+# The library looks for installed data in PREFIX/share/msyn (core/data_path.h):
+# rebuilt when PREFIX changes.
+$(BUILD)/prefix.txt: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(PREFIX)' | cmp -s - $@ || echo '$(PREFIX)' > $@
+$(BUILD)/obj/core/data_path.o: $(BUILD)/prefix.txt
+$(BUILD)/obj/core/data_path.o: CFLAGS += -DMSYN_DATADIR='"$(PREFIX)/share/msyn"'
+FORCE:
 
 $(BUILD)/msyn: $(CLI_OBJ) $(BUILD)/libmsyn.a
 	@echo "  LD      $@"
@@ -113,13 +134,9 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@echo "  LD      $@"
 	@$(CC) $(LDFLAGS) -o $@ $< $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
-# The game-programmer example, built and run with the tests so it stays true.
-$(BUILD)/embed: demos/embed/embed.c $(BUILD)/libmsyn.a | $(BUILD)/flags.mk
-	@echo "  CC      $@"
-	@$(CC) $(CFLAGS) $(PKG_CFLAGS) -o $@ $< $(BUILD)/libmsyn.a $(LDFLAGS) $(PKG_LIBS)
-
-test: $(TESTS) $(BUILD)/msyn $(BUILD)/embed
-	@MSYN=$(BUILD)/msyn sh tests/run.sh $(TESTS) $(BUILD)/embed
+test: $(TESTS) $(BUILD)/msyn $(INSTALLED)
+	@MSYN=$(BUILD)/msyn STAGE_BIN=$(STAGE)$(PREFIX)/bin sh tests/run.sh $(TESTS) $(INSTALLED) \
+	  tests/installed/cli_elsewhere.sh
 
 # --- demo, bench, data ----------------------------------------------------
 demo: $(BUILD)/msyn
@@ -174,17 +191,45 @@ valgrind: $(BUILD)/msyn
 	@MSYN=$(BUILD)/msyn sh tests/valgrind.sh
 
 # --- install --------------------------------------------------------------
+# Headers in PREFIX/include/msyn (#include <msyn/msyn.h>), the libraries, the
+# CLI, msyn.pc, and the bundled data in PREFIX/share/msyn.
 install: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
-	install -d $(DESTDIR)$(PREFIX)/include/msyn $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin
-	install -m 644 $(HEADERS) $(DESTDIR)$(PREFIX)/include/msyn/
-	install -m 644 $(BUILD)/libmsyn.a $(DESTDIR)$(PREFIX)/lib/
-	install -m 755 $(BUILD)/libmsyn.so $(DESTDIR)$(PREFIX)/lib/
-	install -m 755 $(BUILD)/msyn $(DESTDIR)$(PREFIX)/bin/
-	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include/msyn' '' \
+	@echo "  INSTALL $(DESTDIR)$(PREFIX)"
+	@install -d $(DESTDIR)$(PREFIX)/include/msyn $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	  $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/msyn
+	@install -m 644 $(PUBLIC_HEADERS) $(DESTDIR)$(PREFIX)/include/msyn/
+	@install -m 644 $(BUILD)/libmsyn.a $(DESTDIR)$(PREFIX)/lib/
+	@install -m 755 $(BUILD)/libmsyn.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/
+	@ln -sf libmsyn.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libmsyn.so.$(SOVER)
+	@ln -sf libmsyn.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libmsyn.so
+	@install -m 755 $(BUILD)/msyn $(DESTDIR)$(PREFIX)/bin/
+	@cp -R models/data/. $(DESTDIR)$(PREFIX)/share/msyn/
+	@printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' \
+	  'datadir=$${prefix}/share/msyn' '' \
 	  'Name: msyn' 'Description: Muscle-synergy control of ODE rigid-body characters' 'Version: $(VERSION)' \
 	  'Requires: ode nlopt' 'Requires.private: lapacke openblas json-c' \
 	  'Libs: -L$${libdir} -lmsyn -lm' 'Cflags: -I$${includedir}' \
 	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/msyn.pc
+
+# A C11 and a C++17 program built against a staged install (DESTDIR) with only
+# <msyn/msyn.h> and pkg-config, linked to libmsyn.so: what a game sees.
+STAGE := $(abspath $(BUILD))/stage
+STAGE_PC = PKG_CONFIG_PATH=$(STAGE)$(PREFIX)/lib/pkgconfig pkg-config \
+	  --define-variable=prefix=$(STAGE)$(PREFIX)
+$(BUILD)/stage.stamp: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn $(PUBLIC_HEADERS)
+	@rm -rf $(STAGE)
+	@$(MAKE) --no-print-directory install DESTDIR=$(STAGE) >/dev/null
+	@touch $@
+$(BUILD)/installed/embed: demos/embed/embed.c $(BUILD)/stage.stamp
+	@mkdir -p $(dir $@)
+	@echo "  CC      $@ (installed, C11)"
+	@$(CC) -std=c11 -Wall -Wextra -Wpedantic -Werror $(SANFLAGS) -o $@ $< \
+	  $$($(STAGE_PC) --cflags --libs msyn) -Wl,-rpath,$(STAGE)$(PREFIX)/lib
+$(BUILD)/installed/api_cpp: tests/installed/api_cpp.cpp $(BUILD)/stage.stamp
+	@mkdir -p $(dir $@)
+	@echo "  CXX     $@ (installed, C++17)"
+	@g++ -std=c++17 -Wall -Wextra -Wpedantic -Werror $(SANFLAGS) -o $@ $< \
+	  $$($(STAGE_PC) --cflags --libs msyn) -Wl,-rpath,$(STAGE)$(PREFIX)/lib
 
 clean:
 	rm -rf build out

@@ -3,6 +3,10 @@
 #ifndef MSYN_ACTIVATION_H
 #define MSYN_ACTIVATION_H
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// Time constants of eq. 11 (seconds).
 typedef struct msyn_activation_params {
     double tau_ne;    ///< neural excitation time constant (default 1 ms)
@@ -33,5 +37,7 @@ void msyn_activation_step_with(const msyn_activation_params *p,
 /// exact whenever tau_act == tau_deact or e - a keeps its sign over the step.
 void msyn_activation_step(const msyn_activation_params *p, double u, double dt,
                           double *e, double *a);
+
+MSYN_END_DECLS
 
 #endif

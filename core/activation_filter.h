@@ -4,6 +4,10 @@
 #ifndef MSYN_ACTIVATION_FILTER_H
 #define MSYN_ACTIVATION_FILTER_H
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// Coefficients of eq. 15 and the static gain K of eq. 17.
 typedef struct msyn_activation_filter {
     double b1, b0, a1, a0, gain;
@@ -19,5 +23,7 @@ int msyn_activation_filter_design(double te, double tau_ne, double tau_act,
 /// state if x[0] == 0 is wanted: pass initial_rest = 1).
 void msyn_activation_filter_apply(const msyn_activation_filter *f, const double *x,
                                   double *y, int n, int initial_rest);
+
+MSYN_END_DECLS
 
 #endif

@@ -7,6 +7,10 @@
 
 #include <stddef.h>
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 enum { MSYN_BVH_NAME = 64, MSYN_BVH_MAX_CHANNELS = 6 };
 
 /// Channel kinds: translation or rotation about the BVH frame's X, Y, Z.
@@ -49,5 +53,7 @@ void msyn_bvh_local_rotation(const msyn_bvh *bvh, int f, int j, double rot[9]);
 /// Forward kinematics of frame f in file units and axes: pos[3*j] joint origins,
 /// rot[9*j] global joint rotations, end[3*j] End Site positions (NULL to skip).
 void msyn_bvh_fk(const msyn_bvh *bvh, int f, double *pos, double *rot, double *end);
+
+MSYN_END_DECLS
 
 #endif

@@ -6,6 +6,10 @@
 #ifndef MSYN_CURVE_TABLE_H
 #define MSYN_CURVE_TABLE_H
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// One tabulated function on [lo, lo + (n - 1) h].
 typedef struct msyn_curve_lut {
     double lo, hi, inv_h;
@@ -28,5 +32,7 @@ double msyn_lut_fl(const msyn_curve_tables *t, double l);
 double msyn_lut_fp(const msyn_curve_tables *t, double l);
 /// De Groote f_v(v) from the table (exact formula outside it).
 double msyn_lut_fv(const msyn_curve_tables *t, double v);
+
+MSYN_END_DECLS
 
 #endif

@@ -4,6 +4,10 @@
 #ifndef MSYN_CURVES_H
 #define MSYN_CURVES_H
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// The curve families a muscle can use.
 typedef enum msyn_curve_set {
     MSYN_CURVES_DEGROOTE2016 = 0, ///< De Groote et al. 2016 (default; smooth)
@@ -26,5 +30,7 @@ double msyn_curve_fv_slope(msyn_curve_set set, double v);
 int msyn_curve_set_from_name(const char *name);
 /// Name of a curve set, as accepted by msyn_curve_set_from_name.
 const char *msyn_curve_set_name(msyn_curve_set set);
+
+MSYN_END_DECLS
 
 #endif

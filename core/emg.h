@@ -7,6 +7,10 @@
 
 #include <stddef.h>
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// Largest digital filter order msyn_butter builds (a band-pass of order N has order 2N).
 enum { MSYN_IIR_MAX_ORDER = 16 };
 
@@ -55,5 +59,7 @@ int msyn_emg_resample_count(int n, double fs_in, double fs_out);
 int msyn_emg_resample(const double *x, int n, double fs_in, double fs_out, double *y);
 /// Concatenate trials (each m x n_t, row-major, channels as rows) into out (m x sum n_t).
 void msyn_emg_concat(const double *const *trials, const int *n_t, int n_trials, int m, double *out);
+
+MSYN_END_DECLS
 
 #endif

@@ -5,6 +5,10 @@
 
 #include <stddef.h>
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// Negative return codes of msyn calls.
 enum {
     MSYN_OK = 0,
@@ -25,5 +29,7 @@ int msyn_fail(char *err, size_t n, int code, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
+
+MSYN_END_DECLS
 
 #endif

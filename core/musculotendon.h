@@ -8,8 +8,11 @@
 
 #include <stddef.h>
 
+#include "export.h"
 #include "curve_table.h"
 #include "curves.h"
+
+MSYN_BEGIN_DECLS
 
 /// Parameters of one musculotendon unit (SI units, angles in radians).
 typedef struct msyn_mt_params {
@@ -49,5 +52,7 @@ double msyn_fiber_velocity(const msyn_mt_params *p, double q, double qdot);
 double msyn_muscle_force(const msyn_mt_params *p, double a, double l_m, double dl_m);
 /// Everything at joint angle q, rate qdot and activation a; torque = F_m r(q) (eq. 8).
 msyn_mt_output msyn_mt_evaluate(const msyn_mt_params *p, double a, double q, double qdot);
+
+MSYN_END_DECLS
 
 #endif

@@ -8,6 +8,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// Largest number of synergies (passive sets are 64-bit masks).
 enum { MSYN_NMF_MAX_K = 64 };
 
@@ -56,5 +60,7 @@ int msyn_nmf_choose(const double *A, int m, int n, const msyn_nmf_def *d, double
 /// min ||M X - B|| over X >= 0 for ncol right-hand sides, given G = M^T M (k x k) and
 /// Bt = (M^T B)^T (ncol x k, one row per right-hand side); X is ncol x k. 0 or MSYN_ENOMEM.
 int msyn_nnls_bpp(const double *G, const double *Bt, int k, int ncol, double *X);
+
+MSYN_END_DECLS
 
 #endif

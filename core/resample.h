@@ -5,6 +5,10 @@
 #ifndef MSYN_RESAMPLE_H
 #define MSYN_RESAMPLE_H
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// Second derivatives m2[n] of the natural spline through (t[i], y[i]), t strictly
 /// increasing, n >= 2; 0 or MSYN_EINVAL / MSYN_ENOMEM.
 int msyn_spline_init(const double *t, const double *y, int n, double *m2);
@@ -20,5 +24,7 @@ int msyn_resample_cubic(const double *t, const double *y, int n_in, const double
 /// of noise at 100 Hz its SD is 18 deg/s, where the first difference's is 71.
 /// n >= 2; with 2 samples it is their difference.
 double msyn_start_rate(const double *y, int stride, int n, double h, int window);
+
+MSYN_END_DECLS
 
 #endif

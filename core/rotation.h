@@ -4,6 +4,10 @@
 #ifndef MSYN_ROTATION_H
 #define MSYN_ROTATION_H
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// out = rotation by angle (rad) about unit axis a (right-hand rule).
 void msyn_rot_axis_angle(const double a[3], double angle, double out[9]);
 /// out = rotation by angle about coordinate axis k (0 x, 1 y, 2 z).
@@ -25,5 +29,7 @@ void msyn_rot_tait_bryan(const double r[9], const int axis[3], double q[3]);
 void msyn_rot_to_quat(const double r[9], double quat[4]);
 /// The angle a + 2 pi k closest to ref (for continuous angle series).
 double msyn_unwrap_near(double a, double ref);
+
+MSYN_END_DECLS
 
 #endif

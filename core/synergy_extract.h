@@ -8,8 +8,11 @@
 
 #include <stddef.h>
 
+#include "export.h"
 #include "emg.h"
 #include "nmf.h"
+
+MSYN_BEGIN_DECLS
 
 /// Settings of the whole extraction.
 typedef struct msyn_extract_def {
@@ -27,5 +30,7 @@ msyn_extract_def msyn_default_extract_def(void);
 /// holds W (m x N) and C (N x n_out) at def->rate; *rate_out gets C's rate.
 int msyn_extract_synergies(const double *raw, int m, int n, double fs, const msyn_extract_def *def,
                            msyn_nmf_result *r, double *rate_out, char *err, size_t err_len);
+
+MSYN_END_DECLS
 
 #endif

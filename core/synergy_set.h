@@ -6,6 +6,10 @@
 
 #include <stddef.h>
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// W (n_muscles x n_synergies) with names; C (n_synergies x n_samples) with times, or none.
 typedef struct msyn_synergy_set {
     int n_muscles, n_synergies, n_samples; ///< n_samples 0 when there is no C
@@ -37,5 +41,7 @@ int msyn_synergy_set_select(const msyn_synergy_set *s, const char *const *keep,
                             size_t err_len);
 /// Split a comma-separated list into *names (one allocation; free(*names)); blanks trimmed.
 int msyn_split_names(const char *list, char ***names, int *n);
+
+MSYN_END_DECLS
 
 #endif

@@ -7,6 +7,10 @@
 #ifndef MSYN_THROW_ALIGN_H
 #define MSYN_THROW_ALIGN_H
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 /// How throws are found.
 typedef struct msyn_segment_def {
     double threshold;  ///< activity above threshold * max is "active" (0.1)
@@ -25,5 +29,7 @@ int msyn_segment_throws(const double *C, int n_ch, int n, const msyn_segment_def
 /// points spanning it: out is m x n_ch (row k = normalised time k/(m-1)).
 int msyn_average_segments(const double *C, int n_ch, int n, const int *start, const int *end,
                           int n_seg, int m, double *out);
+
+MSYN_END_DECLS
 
 #endif

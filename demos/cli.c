@@ -1,4 +1,5 @@
 #include "cli.h"
+#include "data_path.h"
 
 #include <errno.h>
 #include <math.h>
@@ -68,4 +69,17 @@ const char *msyn_cli_path(char *buf, size_t n, const char *dir, const char *name
 {
     snprintf(buf, n, "%s/%s", dir, name);
     return buf;
+}
+
+int msyn_cli_bundled(const char *cmd, const char **path, const char *rel, char *buf, size_t n)
+{
+    if (*path)
+        return 0;
+    char err[1200];
+    if (msyn_data_path(rel, buf, n, err, sizeof err)) {
+        fprintf(stderr, "msyn %s: %s\n", cmd, err);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    *path = buf;
+    return 0;
 }

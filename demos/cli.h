@@ -27,6 +27,9 @@ int msyn_cli_double(const char *cmd, const char *opt, const char *text, double *
 int msyn_cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 /// mkdir -p; 0 or -1 with a message naming the directory.
 int msyn_cli_mkdir(const char *cmd, const char *dir);
+/// If *path is NULL, point it at bundled data file rel (core/data_path.h),
+/// resolved into buf; 0, or MSYN_EXIT_BAD_INPUT with "msyn CMD: ..." printed.
+int msyn_cli_bundled(const char *cmd, const char **path, const char *rel, char *buf, size_t n);
 /// Join dir and name into buf (size n).
 const char *msyn_cli_path(char *buf, size_t n, const char *dir, const char *name);
 

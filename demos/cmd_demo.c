@@ -1,12 +1,13 @@
 // msyn demo: the main job on the bundled data — the whole pipeline on the
 // recorded twin in models/data/twin (seed 1): table, report, figures.
 #include "cli.h"
+#include "data_path.h"
 #include "pipeline_job.h"
 
 #include <getopt.h>
 #include <stdio.h>
 
-#define TWIN "models/data/twin"
+#define TWIN "models/data/twin; share/msyn/twin once installed"
 
 static void help(FILE *fp)
 {
@@ -27,7 +28,7 @@ static void help(FILE *fp)
 int msyn_cmd_demo(int argc, char **argv)
 {
     msyn_job job = msyn_default_job("demo");
-    const char *data = TWIN;
+    const char *data = NULL;
     job.out = "out/demo";
     static const struct option opts[] = {{"out", required_argument, 0, 'o'},
                                          {"report", required_argument, 0, 'r'},
@@ -51,7 +52,12 @@ int msyn_cmd_demo(int argc, char **argv)
         fprintf(stderr, "msyn demo: unexpected argument '%s'\n", argv[optind]);
         return MSYN_EXIT_BAD_INPUT;
     }
-    static char target[4200], emg[4200], kin[4200], truth[4200];
+    static char bundled[4096], target[4200], emg[4200], kin[4200], truth[4200];
+    char err[512];
+    if (!data && msyn_data_path("twin", bundled, sizeof bundled, err, sizeof err))
+        return fprintf(stderr, "msyn demo: %s\n", err), MSYN_EXIT_BAD_INPUT;
+    if (!data)
+        data = bundled;
     job.target = msyn_cli_path(target, sizeof target, data, "target.csv");
     job.emg = msyn_cli_path(emg, sizeof emg, data, "emg.csv");
     job.kinematics = msyn_cli_path(kin, sizeof kin, data, "kinematics.csv");

@@ -198,8 +198,6 @@ int msyn_cmd_throw(int argc, char **argv)
         {0, 0, 0, 0}};
     static msyn_throw_input source;
     memset(&source, 0, sizeof source);
-    source.recorded = "models/data/twin/target.csv";
-    source.kinematics = "models/data/twin/kinematics.csv";
     int from_twin = 0;
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
@@ -277,8 +275,13 @@ int msyn_cmd_throw(int argc, char **argv)
     static msyn_skel_throw s;
     msyn_skel_throw_def def;
     int rc;
+    static char rec_path[4096], kin_path[4096]; // default: the bundled twin's
     if (given) {
-        if ((rc = msyn_throw_input_load(&source, MSYN_ST_DT, &def))) {
+        if ((rc = msyn_cli_bundled("throw", &source.recorded, "twin/target.csv", rec_path,
+                                   sizeof rec_path)) ||
+            (rc = msyn_cli_bundled("throw", &source.kinematics, "twin/kinematics.csv", kin_path,
+                                   sizeof kin_path)) ||
+            (rc = msyn_throw_input_load(&source, MSYN_ST_DT, &def))) {
             msyn_throw_input_free(&source);
             return rc;
         }

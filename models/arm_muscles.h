@@ -3,8 +3,11 @@
 #ifndef MSYN_ARM_MUSCLES_H
 #define MSYN_ARM_MUSCLES_H
 
+#include "export.h"
 #include "muscle_layer.h"
 #include "param_file.h"
+
+MSYN_BEGIN_DECLS
 
 enum { MSYN_ARM_MUSCLES = 6, MSYN_ARM_DOFS = 3 };
 
@@ -29,5 +32,7 @@ msyn_model *msyn_arm_model_create(const dJointID joints[MSYN_ARM_DOFS], char *er
 /// The default parameter set: m1..m6 on the joints named msyn_arm_dof_names,
 /// default activation time constants (what `--params` falls back to).
 void msyn_arm_param_defaults(msyn_param_set *ps);
+
+MSYN_END_DECLS
 
 #endif

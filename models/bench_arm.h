@@ -7,6 +7,10 @@
 
 #include <ode/ode.h>
 
+#include "export.h"
+
+MSYN_BEGIN_DECLS
+
 enum { MSYN_BENCH_LINKS = 3 };
 
 /// Link masses (kg), lengths and capsule radii (m), shoulder height (m).
@@ -33,5 +37,7 @@ void msyn_bench_arm_set_pose(msyn_bench_arm *arm, const double q[MSYN_BENCH_LINK
                              const double qd[MSYN_BENCH_LINKS]);
 /// Kinetic plus gravitational potential energy (J), potential zero at z = 0.
 double msyn_bench_arm_energy(const msyn_bench_arm *arm);
+
+MSYN_END_DECLS
 
 #endif

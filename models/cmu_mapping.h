@@ -10,8 +10,11 @@
 
 #include <stddef.h>
 
+#include "export.h"
 #include "bvh.h"
 #include "skeleton_table.h"
+
+MSYN_BEGIN_DECLS
 
 /// Our landmarks, each taken from one BVH joint origin (or its End Site).
 enum {
@@ -75,5 +78,7 @@ void msyn_trajectory_free(msyn_trajectory *t);
 /// Reference-CSV definitions (data/README): thorax sagittal shoulder angle, elbow
 /// included-angle flexion, hand-frame wrist flexion, for frame f (rad).
 void msyn_mocap_reference_flexion(const msyn_mocap *m, int f, double out[3]);
+
+MSYN_END_DECLS
 
 #endif

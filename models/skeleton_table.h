@@ -8,7 +8,10 @@
 
 #include <stddef.h>
 
+#include "export.h"
 #include "skeleton.h"
+
+MSYN_BEGIN_DECLS
 
 enum { MSYN_SKEL_BODIES = 21, MSYN_SKEL_JOINTS = 17, MSYN_SKEL_DOF = 32 };
 
@@ -45,5 +48,7 @@ extern const double msyn_skeleton_mass_fraction[MSYN_SKEL_BODIES];
 /// Names of the three muscle-driven DOF: right shoulder, elbow and wrist flexion,
 /// then NULL (so it can be passed to msyn_skeleton_set_all_kinematic_except).
 extern const char *const msyn_skeleton_flexion_dofs[4];
+
+MSYN_END_DECLS
 
 #endif

@@ -3,6 +3,7 @@
 #include "atomic_write.h"
 #include "cmu_mapping.h"
 #include "csv_table.h"
+#include "data_path.h"
 #include "emg.h"
 #include "json_file.h"
 #include "kinematic_drive.h"
@@ -49,7 +50,7 @@ msyn_twin_def msyn_default_twin_def(void)
 {
     return (msyn_twin_def){.seed = 1, .n_throws = 22, .duration = 1.5, .emg_rate = 1000.0,
                            .target_rate = 100.0, .noise_deg = 0.5,
-                           .bvh_path = "models/data/cmu/124_01.bvh", .bvh_start = 2.3};
+                           .bvh_path = NULL, .bvh_start = 2.3};
 }
 
 // splitmix64: tiny, seedable, the same numbers on every machine.
@@ -181,8 +182,16 @@ static int make_emg(msyn_twin *tw, rng *r, char *err, size_t n)
 static int make_kinematics(msyn_twin *tw, msyn_skeleton *sk, char *err, size_t n)
 {
     const msyn_twin_def *d = &tw->def;
+    char bundled[4096];
+    const char *path = d->bvh_path;
+    if (!path) {
+        int rc = msyn_data_path("cmu/124_01.bvh", bundled, sizeof bundled, err, n);
+        if (rc)
+            return rc;
+        path = bundled;
+    }
     msyn_bvh bvh;
-    int rc = msyn_bvh_read(d->bvh_path, &bvh, err, n);
+    int rc = msyn_bvh_read(path, &bvh, err, n);
     if (rc)
         return rc;
     msyn_mocap mc;
@@ -191,7 +200,7 @@ static int make_kinematics(msyn_twin *tw, msyn_skeleton *sk, char *err, size_t n
     int f1 = (int)ceil((d->bvh_start + d->duration) / bvh.frame_time) + 3;
     if (!rc && (f0 < 1 || f1 > bvh.n_frames))
         rc = msyn_fail(err, n, MSYN_EINVAL, "%s: the window %g..%g s is outside the motion",
-                       d->bvh_path, d->bvh_start, d->bvh_start + d->duration);
+                       path, d->bvh_start, d->bvh_start + d->duration);
     int nf = f1 - f0, nd = sk->n_dof;
     double *q = rc ? NULL : malloc(sizeof(double) * (size_t)nf * MSYN_SKEL_DOF);
     double *ft = rc ? NULL : malloc(sizeof(double) * (size_t)nf);

@@ -16,8 +16,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "export.h"
 #include "param_file.h"
 #include "skeleton_table.h"
+
+MSYN_BEGIN_DECLS
 
 enum { MSYN_TWIN_MUSCLES = 10, MSYN_TWIN_SYNERGIES = 5, MSYN_TWIN_MAX_THROWS = 64 };
 
@@ -34,7 +37,7 @@ typedef struct msyn_twin_def {
     double emg_rate;       ///< Hz (1000)
     double target_rate;    ///< Hz (100)
     double noise_deg;      ///< angle noise SD (0.5)
-    const char *bvh_path;  ///< real throw for the non-muscle DOF (models/data/cmu/124_01.bvh)
+    const char *bvh_path;  ///< real throw for the non-muscle DOF; NULL: the bundled CMU 124_01 (data_path.h)
     double bvh_start;      ///< where the throw window starts in that file (s)
 } msyn_twin_def;
 
@@ -68,5 +71,7 @@ int msyn_twin_make(const msyn_twin_def *def, msyn_twin *tw, char *err, size_t er
 int msyn_twin_write(const msyn_twin *tw, const char *dir, char *err, size_t err_len);
 /// Free what make allocated.
 void msyn_twin_free(msyn_twin *tw);
+
+MSYN_END_DECLS
 
 #endif

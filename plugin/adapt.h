@@ -17,7 +17,10 @@
 #ifndef MSYN_ADAPT_H
 #define MSYN_ADAPT_H
 
+#include "export.h"
 #include "throw_sim.h"
+
+MSYN_BEGIN_DECLS
 
 /// How each interval's c is searched.
 typedef enum msyn_adapt_solver {
@@ -67,5 +70,7 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
 
 /// Filter each coefficient column of C (n x N, period te) with eqs. 14-17, in place.
 int msyn_filter_coeffs(double *C, int n, int N, double te, double tau_ne, double tau_act);
+
+MSYN_END_DECLS
 
 #endif

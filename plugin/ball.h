@@ -16,7 +16,10 @@
 #include <ode/ode.h>
 #include <stddef.h>
 
+#include "export.h"
 #include "contact.h"
+
+MSYN_BEGIN_DECLS
 
 /// What to throw and where.
 typedef struct msyn_ball_def {
@@ -87,5 +90,7 @@ void msyn_ball_step(msyn_ball *ball, double t, double dt);
 /// The report as JSON (release_time_s, release_speed_mps, release_angle_deg,
 /// landing_distance_m, landing_error_m, flight_time_s, ...), written atomically.
 int msyn_ball_write_report(const char *path, const msyn_ball_report *r, char *err, size_t err_len);
+
+MSYN_END_DECLS
 
 #endif

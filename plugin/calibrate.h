@@ -12,7 +12,10 @@
 #ifndef MSYN_CALIBRATE_H
 #define MSYN_CALIBRATE_H
 
+#include "export.h"
 #include "throw_sim.h"
+
+MSYN_BEGIN_DECLS
 
 /// Which DOF are calibrated together.
 typedef enum msyn_calibrate_mode {
@@ -57,5 +60,7 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
 double msyn_throw_cost(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                        const double *C, msyn_input_mode mode, const double weight[3],
                        double *q_out);
+
+MSYN_END_DECLS
 
 #endif

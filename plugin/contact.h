@@ -10,7 +10,10 @@
 #include <ode/ode.h>
 #include <stddef.h>
 
+#include "export.h"
 #include "errors.h"
+
+MSYN_BEGIN_DECLS
 
 /// Surface of every contact made (ODE dSurfaceParameters, simplified).
 typedef struct msyn_contact_def {
@@ -47,5 +50,7 @@ void msyn_contacts_free(msyn_contacts *c);
 int msyn_contacts_collide(msyn_contacts *c);
 /// Remove this step's contact joints; call after dWorldStep.
 void msyn_contacts_clear(msyn_contacts *c);
+
+MSYN_END_DECLS
 
 #endif

@@ -16,7 +16,10 @@
 #ifndef MSYN_KINEMATIC_DRIVE_H
 #define MSYN_KINEMATIC_DRIVE_H
 
+#include "export.h"
 #include "skeleton.h"
+
+MSYN_BEGIN_DECLS
 
 /// Mark DOF d kinematic (on != 0) or dynamic; a root DOF marks all six. 0 or MSYN_EINVAL.
 int msyn_skeleton_set_kinematic(msyn_skeleton *sk, int d, int on);
@@ -34,5 +37,7 @@ void msyn_skeleton_drive(msyn_skeleton *sk, double dt);
 void msyn_skeleton_sync(msyn_skeleton *sk);
 /// drive + dWorldStep; MSYN_EDIVERGED with a message naming the body if a state goes non-finite.
 int msyn_skeleton_step(msyn_skeleton *sk, double dt, char *err, size_t err_len);
+
+MSYN_END_DECLS
 
 #endif

@@ -14,9 +14,12 @@
 #include <ode/ode.h>
 #include <stddef.h>
 
+#include "export.h"
 #include "activation.h"
 #include "errors.h"
 #include "musculotendon.h"
+
+MSYN_BEGIN_DECLS
 
 #define MSYN_NAME_MAX 32
 
@@ -121,5 +124,7 @@ int msyn_set_synergy_coeffs(const msyn_model *model, msyn_state *state, const do
 /// Compute forces from the hinges' angles and rates, add the torques, advance
 /// activation dynamics by dt. MSYN_EDIVERGED (nothing added) on a non-finite value.
 int msyn_apply(const msyn_model *model, msyn_state *state, double dt);
+
+MSYN_END_DECLS
 
 #endif

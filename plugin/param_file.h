@@ -11,7 +11,10 @@
 
 #include <stddef.h>
 
+#include "export.h"
 #include "muscle_layer.h"
+
+MSYN_BEGIN_DECLS
 
 enum { MSYN_PARAMS_MAX_MUSCLES = 64 };
 
@@ -40,5 +43,7 @@ int msyn_param_set_bind(msyn_param_set *ps, const char *const *names, const dJoi
                         int n, char *err, size_t err_len);
 /// A model definition over the set's (bound) muscles.
 msyn_model_def msyn_param_set_model_def(const msyn_param_set *ps);
+
+MSYN_END_DECLS
 
 #endif

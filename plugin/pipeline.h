@@ -8,10 +8,13 @@
 
 #include <stddef.h>
 
+#include "export.h"
 #include "adapt.h"
 #include "calibrate.h"
 #include "param_file.h"
 #include "throw_sim.h"
+
+MSYN_BEGIN_DECLS
 
 enum { MSYN_PIPELINE_STAGES = 3, MSYN_PIPELINE_MAX_PASSES = 8 };
 
@@ -90,5 +93,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
                       msyn_pipeline_result *res, char *err, size_t err_len);
 /// Free a result's arrays.
 void msyn_pipeline_result_free(msyn_pipeline_result *res);
+
+MSYN_END_DECLS
 
 #endif

@@ -9,7 +9,10 @@
 #include <ode/ode.h>
 #include <stddef.h>
 
+#include "export.h"
 #include "errors.h"
+
+MSYN_BEGIN_DECLS
 
 enum { MSYN_SCENE_CAT_ENV = 1u << 2, MSYN_SCENE_CAT_ACTOR = 1u << 3, MSYN_SCENE_MAX_BOXES = 16 };
 
@@ -50,5 +53,7 @@ double msyn_scene_energy(const msyn_scene *sc);
 double msyn_body_energy(dBodyID b, double g);
 /// A capsule geom on a character body that touches the scene (axis along the body's z).
 dGeomID msyn_scene_add_capsule(dSpaceID space, dBodyID body, double radius, double length);
+
+MSYN_END_DECLS
 
 #endif

@@ -8,7 +8,10 @@
 #include <ode/ode.h>
 #include <stddef.h>
 
+#include "export.h"
 #include "muscle_layer.h"
+
+MSYN_BEGIN_DECLS
 
 /// Samples of n_channels signals at increasing times, read between samples
 /// linearly (default) or held (zero-order), and held beyond both ends.
@@ -62,5 +65,7 @@ typedef int (*msyn_sim_record)(void *ctx, double t, const msyn_model *model,
 int msyn_simulate(const msyn_model *model, msyn_state *state, msyn_rig *rig,
                   const msyn_signal *input, const msyn_sim_options *opt, msyn_sim_record record,
                   void *record_ctx, char *err, size_t err_len);
+
+MSYN_END_DECLS
 
 #endif

@@ -21,7 +21,10 @@
 #include <ode/ode.h>
 #include <stddef.h>
 
+#include "export.h"
 #include "errors.h"
+
+MSYN_BEGIN_DECLS
 
 enum { MSYN_SK_MAX_HINGES = 3, MSYN_SK_ROOT_DOF = 6, MSYN_SK_NAME = 48 };
 
@@ -124,5 +127,7 @@ void msyn_skeleton_set_pose(msyn_skeleton *sk, const double *q, const double *qd
 /// boundary_only: only those jointed to a dynamic body.
 void msyn_skeleton_place_kinematic(msyn_skeleton *sk, const double *q, const double *qd,
                                    int boundary_only);
+
+MSYN_END_DECLS
 
 #endif

@@ -8,7 +8,10 @@
 
 #include <ode/ode.h>
 
+#include "export.h"
 #include "muscle_layer.h"
+
+MSYN_BEGIN_DECLS
 
 typedef struct msyn_snapshot msyn_snapshot;
 
@@ -23,5 +26,7 @@ void msyn_snapshot_destroy(msyn_snapshot *snap);
 
 /// Every body reachable from seed through joints (seed first), up to max; returns the count.
 int msyn_collect_bodies(dBodyID seed, dBodyID *out, int max);
+
+MSYN_END_DECLS
 
 #endif

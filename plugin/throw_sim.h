@@ -9,10 +9,13 @@
 
 #include <stddef.h>
 
+#include "export.h"
 #include "muscle_layer.h"
 #include "simulation.h"
 #include "skeleton.h"
 #include "snapshot.h"
+
+MSYN_BEGIN_DECLS
 
 /// What to replay: a skeleton, its three flexion DOF, the recorded motion.
 typedef struct msyn_throw_def {
@@ -71,5 +74,7 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
 /// Record the world and state at the current sample / go back to it.
 void msyn_throw_sim_save(msyn_throw_sim *sim, const msyn_state *state);
 void msyn_throw_sim_restore(msyn_throw_sim *sim, msyn_state *state);
+
+MSYN_END_DECLS
 
 #endif

@@ -1,10 +1,10 @@
 // msyn in a host's own ODE world: two muscles on the host's hinge, driven by
-// two synergy coefficients. Build: cc embed.c $(pkg-config --cflags --libs msyn)
+// two synergy coefficients. Build: cc -std=c11 embed.c $(pkg-config --cflags --libs msyn)
+// (make test builds it so against a staged install and runs it).
 #include <math.h>
+#include <msyn/msyn.h>
 #include <ode/ode.h>
 #include <stdio.h>
-
-#include "muscle_layer.h"
 
 int main(void)
 {
