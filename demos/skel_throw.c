@@ -287,19 +287,7 @@ int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t n)
         if (def.skeleton)
             msyn_skeleton_destroy(def.skeleton);
     } else {
-        for (int k = 0; k < nt; k++) {
-            time[k] = k / td.target_rate;
-            for (int j = 0; j < N; j++)
-                C[k * N + j] = msyn_twin_coeff(&tw, j, (double)k / (nt - 1));
-        }
-        // W of the six model muscles: the rows of their recorded channels
-        for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
-            int row = 0;
-            while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
-                row++;
-            for (int j = 0; j < N; j++)
-                W[i * N + j] = tw.W[row * N + j];
-        }
+        msyn_twin_throw_parts(&tw, time, C, W);
         rc = msyn_skel_throw_init(s, &def, err, n); // the skeleton is the throw's, even on failure
     }
     if (!rc) { // the twin and the kinematics (on the throw's own copy of the times) stay

@@ -54,6 +54,7 @@ MSYN_END_DECLS
 // models: the default character, muscles and data
 #include "arm_muscles.h"
 #include "bench_arm.h"
+#include "character.h"
 #include "cmu_mapping.h"
 #include "skeleton_table.h"
 #include "twin.h"

@@ -528,3 +528,20 @@ int msyn_twin_write(const msyn_twin *tw, const char *dir, char *err, size_t n)
         rc = write_truth(tw, path, err, n);
     return rc;
 }
+
+void msyn_twin_throw_parts(const msyn_twin *tw, double *time, double *C, double *W)
+{
+    int nt = tw->n_target, N = MSYN_TWIN_SYNERGIES;
+    for (int k = 0; k < nt; k++) {
+        time[k] = k / tw->def.target_rate;
+        for (int j = 0; j < N; j++)
+            C[k * N + j] = msyn_twin_coeff(tw, j, (double)k / (nt - 1));
+    }
+    for (int i = 0; i < 6; i++) {
+        int row = 0;
+        while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
+            row++;
+        for (int j = 0; j < N; j++)
+            W[i * N + j] = tw->W[row * N + j];
+    }
+}

@@ -65,6 +65,11 @@ typedef struct msyn_twin {
 msyn_twin_def msyn_default_twin_def(void);
 /// C*_j(tau) of the nominal throw, tau = t / duration.
 double msyn_twin_coeff(const msyn_twin *tw, int j, double tau);
+/// The recorded throw as a model replays it: the target's sample times
+/// (n_target, from 0), C* at them (n_target x MSYN_TWIN_SYNERGIES) and W* of the
+/// six model muscles m1..m6 (the rows of their recorded channels,
+/// 6 x MSYN_TWIN_SYNERGIES).
+void msyn_twin_throw_parts(const msyn_twin *tw, double *time, double *C, double *W);
 /// Make the twin (simulates the recorded throw); 0 or a negative code with a message.
 int msyn_twin_make(const msyn_twin_def *def, msyn_twin *tw, char *err, size_t err_len);
 /// Write emg.csv, target.csv, kinematics.csv and truth.json into dir.

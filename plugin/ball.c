@@ -12,19 +12,73 @@ msyn_ball_def msyn_default_ball_def(void)
     msyn_ball_def d = {.mass = 0.43, .radius = 0.11, .restitution = 0.5, .friction = 0.6,
                        .grip_offset = {0, 0, -0.12}, .origin = {0, 0}, .direction = {1, 0},
                        .target_distance = 0, .target_radius = 0.5, .target_height = 0.02,
-                       .release_time = -1, .min_release_speed = 1.0};
+                       .release_time = -1, .min_release_speed = 1.0,
+                       .frame_rotation = {1, 0, 0, 0, 1, 0, 0, 0, 1}};
     return d;
 }
 
-// Every contact of the ball with ground or target marks a touch.
+// A world vector (is_point: point) in the thrower's frame, and back.
+static void to_frame(const msyn_ball *ball, const dReal *w, int is_point, double out[3])
+{
+    const double *R = ball->def.frame_rotation, *o = ball->def.frame_origin;
+    double v[3];
+    for (int k = 0; k < 3; k++)
+        v[k] = w[k] - (is_point ? o[k] : 0.0);
+    for (int k = 0; k < 3; k++)
+        out[k] = R[k] * v[0] + R[3 + k] * v[1] + R[6 + k] * v[2];
+}
+
+static void from_frame(const msyn_ball *ball, const double f[3], double out[3])
+{
+    const double *R = ball->def.frame_rotation, *o = ball->def.frame_origin;
+    for (int k = 0; k < 3; k++)
+        out[k] = R[3 * k] * f[0] + R[3 * k + 1] * f[1] + R[3 * k + 2] * f[2] + o[k];
+}
+
+// The ball's position and velocity in the thrower's frame.
+static void ball_state(const msyn_ball *ball, double p[3], double v[3])
+{
+    const dReal *pw = dBodyGetPosition(ball->body), *vw = dBodyGetLinearVel(ball->body);
+    if (!ball->has_frame) {
+        for (int k = 0; k < 3; k++)
+            p[k] = pw[k], v[k] = vw[k];
+        return;
+    }
+    to_frame(ball, pw, 1, p);
+    to_frame(ball, vw, 0, v);
+}
+
+// Gravity along the frame's z (m/s^2, > 0 downwards).
+static double frame_gravity(const msyn_ball *ball)
+{
+    dVector3 gv;
+    dWorldGetGravity(ball->world, gv);
+    double g[3];
+    to_frame(ball, gv, 0, g);
+    return -g[2];
+}
+
+// Every contact of the ball with ground or target marks a touch; in a host's
+// space, with anything, and the lowest contact point is kept.
 static void on_contact(void *ctx, dGeomID a, dGeomID b, const dContactGeom *c)
 {
-    (void)c;
     msyn_ball *ball = ctx;
     if (a != ball->geom && b != ball->geom)
         return;
     dGeomID other = a == ball->geom ? b : a;
-    if (other == ball->ground || other == ball->target) {
+    if (ball->host) {
+        double pf[3];
+        to_frame(ball, c->pos, 1, pf);
+        // the contact point lies depth inside the surface; the surface is up by
+        // the depth's vertical share
+        double n[3];
+        to_frame(ball, c->normal, 0, n);
+        double h = pf[2] + c->depth * fabs(n[2]);
+        if (!ball->touched || h < ball->touch_height)
+            ball->touch_height = h;
+        ball->touched |= 1;
+        ball->report.ground_contacts++;
+    } else if (other == ball->ground || other == ball->target) {
         ball->touched |= other == ball->target ? 2 : 1;
         ball->report.ground_contacts++;
     }
@@ -51,6 +105,19 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
     if (!isfinite(def->release_time) || !(def->min_release_speed >= 0.0))
         return msyn_fail(err, n, MSYN_EINVAL, "ball: bad release time %g s / minimum speed %g m/s",
                          def->release_time, def->min_release_speed);
+    const double *R = def->frame_rotation;
+    int zero = 1, identity = 1;
+    for (int i = 0; i < 9; i++)
+        zero &= R[i] == 0.0, identity &= R[i] == (i % 4 == 0);
+    for (int i = 0; i < 3 && !zero; i++)
+        for (int j = 0; j < 3; j++)
+            if (!(fabs(R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j)) < 1e-9))
+                return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_rotation is not a rotation");
+    if (!isfinite(def->frame_origin[0] + def->frame_origin[1] + def->frame_origin[2]))
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_origin is not finite");
+    if (def->space && def->target_distance > 0)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "ball: target_distance must be 0 in a host's space (the host places targets)");
     msyn_contact_def cd = msyn_default_contact_def();
     cd.friction = def->friction;
     cd.restitution = def->restitution;
@@ -59,9 +126,14 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
     ball->def = *def;
     ball->def.direction[0] /= dl;
     ball->def.direction[1] /= dl;
+    if (zero)
+        memcpy(ball->def.frame_rotation, (double[9]){1, 0, 0, 0, 1, 0, 0, 0, 1}, sizeof(double[9]));
+    ball->has_frame = !(zero || identity) || def->frame_origin[0] != 0 ||
+                      def->frame_origin[1] != 0 || def->frame_origin[2] != 0;
     ball->world = world;
     ball->hand = hand;
-    ball->space = dSimpleSpaceCreate(0);
+    ball->host = def->space != 0;
+    ball->space = ball->host ? def->space : dSimpleSpaceCreate(0);
     if (!ball->space)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     int rc = msyn_contacts_init(&ball->contacts, world, ball->space, &cd, err, n);
@@ -85,6 +157,22 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
     dBodySetAngularVel(ball->body, w[0], w[1], w[2]);
     ball->geom = dCreateSphere(ball->space, def->radius);
     dGeomSetBody(ball->geom, ball->body);
+    if (ball->host) { // collides with anything of the host's
+        dGeomSetCategoryBits(ball->geom, MSYN_CATEGORY_BALL);
+        dGeomSetCollideBits(ball->geom, ~0ul);
+        dGeomSetData(ball->geom, ball);
+        ball->report.landing_error_m = NAN;
+        ball->prev_along = -INFINITY;
+        double pf[3], vf[3];
+        ball_state(ball, pf, vf);
+        ball->report.min_clearance_m = pf[2] - def->radius;
+        for (int k = 0; k < 3; k++)
+            ball->prev_pos[k] = ball->cur_pos[k] = pf[k], ball->prev_vel[k] = ball->cur_vel[k] = vf[k];
+        ball->grip = dJointCreateFixed(world, 0);
+        dJointAttach(ball->grip, ball->body, hand);
+        dJointSetFixed(ball->grip);
+        return 0;
+    }
     dGeomSetCategoryBits(ball->geom, CAT_BALL);
     dGeomSetCollideBits(ball->geom, CAT_ENV);
     ball->ground = dCreatePlane(ball->space, 0, 0, 1, 0);
@@ -113,7 +201,9 @@ void msyn_ball_destroy(msyn_ball *ball)
     msyn_contacts_free(&ball->contacts);
     if (ball->grip)
         dJointDestroy(ball->grip);
-    if (ball->space)
+    if (ball->host && ball->geom)
+        dGeomDestroy(ball->geom); // the host's space stays
+    else if (ball->space)
         dSpaceDestroy(ball->space); // destroys the geoms (cleanup mode on)
     if (ball->body)
         dBodyDestroy(ball->body);
@@ -134,7 +224,8 @@ int msyn_ball_release(msyn_ball *ball, double t)
     msyn_ball_report *r = &ball->report;
     r->release_count = 1;
     r->release_time_s = t;
-    const dReal *p = dBodyGetPosition(ball->body), *v = dBodyGetLinearVel(ball->body);
+    double p[3], v[3];
+    ball_state(ball, p, v);
     for (int i = 0; i < 3; i++) {
         r->release_pos[i] = p[i];
         r->release_vel[i] = v[i];
@@ -155,7 +246,8 @@ void msyn_ball_before_step(msyn_ball *ball, double t)
         } else {
             // peak of the ball's (the hand point's) speed along the throw direction:
             // the first step at which it falls, above the minimum speed
-            const dReal *v = dBodyGetLinearVel(ball->body);
+            double p[3], v[3];
+            ball_state(ball, p, v);
             double along = v[0] * d->direction[0] + v[1] * d->direction[1];
             if (along < ball->prev_along && ball->prev_along >= d->min_release_speed)
                 msyn_ball_release(ball, t);
@@ -163,6 +255,11 @@ void msyn_ball_before_step(msyn_ball *ball, double t)
         }
     }
     ball->touched = 0;
+    if (ball->host) { // the host collides; after_step looks at what it found
+        ball_state(ball, ball->cur_pos, ball->cur_vel);
+        ball->cur_time = t;
+        return;
+    }
     msyn_contacts_collide(&ball->contacts);
     msyn_ball_report *r = &ball->report;
     if (ball->touched && r->release_count && !r->landed) {
@@ -179,6 +276,7 @@ void msyn_ball_before_step(msyn_ball *ball, double t)
         r->landing_point[0] = p[0] + v[0] * tau;
         r->landing_point[1] = p[1] + v[1] * tau;
         r->landing_point[2] = zs - d->radius;
+        from_frame(ball, r->landing_point, r->landing_point_world);
         double dx = r->landing_point[0] - d->origin[0], dy = r->landing_point[1] - d->origin[1];
         r->landing_distance_m = dx * d->direction[0] + dy * d->direction[1];
         if (ball->target) {
@@ -195,13 +293,87 @@ void msyn_ball_before_step(msyn_ball *ball, double t)
     ball->prev_time = t;
 }
 
+// Host space, after the step: a contact made this step (by msyn_ball_near, or
+// a contact joint on the ball that the host made) is the landing, reached from
+// the previous step's state.
+static void host_landing(msyn_ball *ball)
+{
+    msyn_ball_report *r = &ball->report;
+    if (!ball->touched && r->release_count && !r->landed)
+        for (int i = 0; i < dBodyGetNumJoints(ball->body); i++)
+            if (dJointGetType(dBodyGetJoint(ball->body, i)) == dJointTypeContact) {
+                ball->touched = 1; // the host's own contact: the surface below the centre
+                ball->touch_height = ball->cur_pos[2] - ball->def.radius;
+                r->ground_contacts++;
+                break;
+            }
+    if (ball->touched && r->release_count && !r->landed) {
+        const msyn_ball_def *d = &ball->def;
+        const double *p = ball->prev_pos, *v = ball->prev_vel;
+        double tau = msyn_ball_fall_time(p[2] - (ball->touch_height + d->radius), v[2],
+                                         frame_gravity(ball));
+        r->landed = 1;
+        r->landing_time_s = ball->prev_time + tau;
+        r->landing_point[0] = p[0] + v[0] * tau;
+        r->landing_point[1] = p[1] + v[1] * tau;
+        r->landing_point[2] = ball->touch_height;
+        from_frame(ball, r->landing_point, r->landing_point_world);
+        double dx = r->landing_point[0] - d->origin[0], dy = r->landing_point[1] - d->origin[1];
+        r->landing_distance_m = dx * d->direction[0] + dy * d->direction[1];
+        r->flight_time_s = r->landing_time_s - r->release_time_s;
+    }
+    memcpy(ball->prev_pos, ball->cur_pos, sizeof ball->prev_pos);
+    memcpy(ball->prev_vel, ball->cur_vel, sizeof ball->prev_vel);
+    ball->prev_time = ball->cur_time;
+}
+
 void msyn_ball_after_step(msyn_ball *ball)
 {
+    if (ball->host) {
+        host_landing(ball);
+        msyn_contacts_clear(&ball->contacts);
+        double p[3], v[3];
+        ball_state(ball, p, v);
+        if (p[2] - ball->def.radius < ball->report.min_clearance_m)
+            ball->report.min_clearance_m = p[2] - ball->def.radius;
+        return;
+    }
     msyn_contacts_clear(&ball->contacts);
     const dReal *p = dBodyGetPosition(ball->body);
     double clear = p[2] - ball->def.radius;
     if (clear < ball->report.min_clearance_m)
         ball->report.min_clearance_m = clear;
+}
+
+// One ball's side of a pair: nothing while held or with its thrower (0).
+static int ball_pair(msyn_ball *ball, dGeomID mine, dGeomID other)
+{
+    if (ball->grip || (ball->def.owner && dGeomGetData(other) == ball->def.owner))
+        return 0;
+    msyn_contacts_pair(&ball->contacts, mine, other);
+    return 1;
+}
+
+int msyn_ball_near(dGeomID a, dGeomID b)
+{
+    int ball_a = !dGeomIsSpace(a) && (dGeomGetCategoryBits(a) & MSYN_CATEGORY_BALL) &&
+                 dGeomGetClass(a) == dSphereClass;
+    int ball_b = !dGeomIsSpace(b) && (dGeomGetCategoryBits(b) & MSYN_CATEGORY_BALL) &&
+                 dGeomGetClass(b) == dSphereClass;
+    if (!ball_a && !ball_b)
+        return 0;
+    if (!(ball_a && ball_pair(dGeomGetData(a), a, b)) && ball_b) // two balls: either makes it
+        ball_pair(dGeomGetData(b), b, a);
+    return 1;
+}
+
+void msyn_ball_near_callback(void *data, dGeomID a, dGeomID b)
+{
+    if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
+        dSpaceCollide2(a, b, data, msyn_ball_near_callback);
+        return;
+    }
+    msyn_ball_near(a, b);
 }
 
 void msyn_ball_step(msyn_ball *ball, double t, double dt)

@@ -45,20 +45,24 @@ void msyn_contacts_free(msyn_contacts *c)
 
 static void near(void *data, dGeomID a, dGeomID b)
 {
-    msyn_contacts *c = data;
     if (dGeomIsSpace(a) || dGeomIsSpace(b)) { // a sub-space: its geoms against the other side
         dSpaceCollide2(a, b, data, near);
         return;
     }
+    msyn_contacts_pair(data, a, b);
+}
+
+int msyn_contacts_pair(msyn_contacts *c, dGeomID a, dGeomID b)
+{
     if (!(dGeomGetCategoryBits(a) & dGeomGetCollideBits(b)) &&
         !(dGeomGetCategoryBits(b) & dGeomGetCollideBits(a)))
-        return;
+        return 0;
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
     if (!ba && !bb)
-        return; // two static geoms
+        return 0; // two static geoms
     // bodies already jointed (neighbouring links, a gripped ball) do not collide
     if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact))
-        return;
+        return 0;
     dContact ct[32];
     int k = dCollide(a, b, c->def.max_contacts, &ct[0].geom, sizeof ct[0]);
     for (int i = 0; i < k; i++) {
@@ -80,6 +84,7 @@ static void near(void *data, dGeomID a, dGeomID b)
         c->n_last++;
         c->n_total++;
     }
+    return k;
 }
 
 int msyn_contacts_collide(msyn_contacts *c)

@@ -48,6 +48,9 @@ int msyn_contacts_init(msyn_contacts *c, dWorldID world, dSpaceID space,
 void msyn_contacts_free(msyn_contacts *c);
 /// Test the space and create this step's contact joints; call before dWorldStep.
 int msyn_contacts_collide(msyn_contacts *c);
+/// Contacts of one pair (a near callback's work, as msyn_contacts_collide does
+/// it for each pair of its space); returns how many were made.
+int msyn_contacts_pair(msyn_contacts *c, dGeomID a, dGeomID b);
 /// Remove this step's contact joints; call after dWorldStep.
 void msyn_contacts_clear(msyn_contacts *c);
 

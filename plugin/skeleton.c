@@ -13,6 +13,7 @@ msyn_skeleton_def msyn_default_skeleton_def(void)
     d.link_fraction = 0.01;
     d.servo_fmax = dInfinity;
     d.gravity = 9.81;
+    d.frame_rotation[0] = d.frame_rotation[4] = d.frame_rotation[8] = 1.0;
     return d;
 }
 
@@ -25,6 +26,23 @@ static int validate(const msyn_skeleton_def *def, char *err, size_t n)
                          def->link_fraction);
     if (!(def->servo_fmax > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: servo_fmax must be > 0");
+    const double *R = def->frame_rotation;
+    int zero = 1;
+    for (int i = 0; i < 9; i++)
+        zero &= R[i] == 0.0;
+    for (int i = 0; i < 3 && !zero; i++)
+        for (int j = 0; j < 3; j++) { // columns orthonormal
+            double dot = R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j];
+            if (!(fabs(dot - (i == j)) < 1e-9))
+                return msyn_fail(err, n, MSYN_EINVAL, "skeleton: frame_rotation is not a rotation");
+        }
+    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                 R[2] * (R[3] * R[7] - R[4] * R[6]);
+    if (!zero && !(det > 0))
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: frame_rotation is a reflection");
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(def->frame_origin[k]))
+            return msyn_fail(err, n, MSYN_EINVAL, "skeleton: frame_origin is not finite");
     for (int b = 0; b < def->n_bodies; b++) {
         const msyn_body_spec *s = &def->bodies[b];
         if (b == 0 && (s->parent != -1 || s->joint != MSYN_JOINT_FREE))
@@ -132,6 +150,18 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory"), NULL;
     }
     memcpy(sk->spec, def->bodies, sizeof *sk->spec * (size_t)nb);
+    int zero_frame = 1;
+    for (int i = 0; i < 9; i++)
+        zero_frame &= def->frame_rotation[i] == 0.0;
+    if (zero_frame)
+        msyn_rot_coord(0, 0.0, sk->frame_rotation);
+    else
+        memcpy(sk->frame_rotation, def->frame_rotation, sizeof sk->frame_rotation);
+    memcpy(sk->frame_origin, def->frame_origin, sizeof sk->frame_origin);
+    static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    sk->has_frame = memcmp(sk->frame_rotation, identity, sizeof identity) != 0 ||
+                    def->frame_origin[0] != 0 || def->frame_origin[1] != 0 ||
+                    def->frame_origin[2] != 0;
     sk->servo_fmax = def->servo_fmax;
     sk->lazy_kinematic = def->lazy_kinematic && !def->space; // geoms need every pose
     if (def->world) {
@@ -259,6 +289,10 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
             if (!done[i] && (sk->node_parent[i] < 0 || done[sk->node_parent[i]]))
                 done[i] = 1, sk->node_order[k++] = i;
     free(done);
+    // Bodies and joints were made in the table's frame; carried rigidly into
+    // the world's, the joints keep their zero angles (ODE stores them relative).
+    if (sk->has_frame)
+        msyn_skeleton_set_pose(sk, sk->q_target, NULL);
     return sk;
 }
 
@@ -310,12 +344,19 @@ double msyn_skeleton_dof(const msyn_skeleton *sk, int d)
     if (d >= MSYN_SK_ROOT_DOF)
         return dJointGetHingeAngle(sk->dof_joint[d]);
     if (d < 3) {
-        double p[3];
+        double p[3], pf[3];
         ref_point(sk, 0, sk->spec[0].joint_pos, p);
-        return p[d];
+        if (!sk->has_frame)
+            return p[d];
+        msyn_skeleton_to_frame(sk, p, 0, pf);
+        return pf[d];
     }
-    double r[9], q[3];
-    body_rot(sk->body[0], r);
+    double rw[9], r[9], q[3];
+    body_rot(sk->body[0], rw);
+    if (sk->has_frame)
+        msyn_rot_tmul(sk->frame_rotation, rw, r);
+    else
+        memcpy(r, rw, sizeof r);
     static const int zyx[3] = {2, 1, 0};
     msyn_rot_tait_bryan(r, zyx, q);
     return msyn_unwrap_near(q[d - 3], sk->q_target[d]);
@@ -332,6 +373,23 @@ void msyn_skeleton_distal_end(const msyn_skeleton *sk, int b, double out[3])
     for (int k = 0; k < 3; k++)
         p[k] = sk->spec[b].joint_pos[k] + sk->spec[b].seg[k];
     ref_point(sk, b, p, out);
+}
+
+void msyn_skeleton_to_frame(const msyn_skeleton *sk, const double w[3], int is_vector,
+                            double out[3])
+{
+    double v[3];
+    for (int k = 0; k < 3; k++)
+        v[k] = w[k] - (is_vector ? 0.0 : sk->frame_origin[k]);
+    msyn_rot_tapply(sk->frame_rotation, v, out);
+}
+
+void msyn_skeleton_from_frame(const msyn_skeleton *sk, const double f[3], int is_vector,
+                              double out[3])
+{
+    msyn_rot_apply(sk->frame_rotation, f, out);
+    for (int k = 0; k < 3 && !is_vector; k++)
+        out[k] += sk->frame_origin[k];
 }
 
 double msyn_skeleton_total_mass(const msyn_skeleton *sk)
@@ -385,6 +443,15 @@ static void place(msyn_skeleton *sk, const double *q, const double *qd, int only
             cross(W, w, wxr);
             for (int k = 0; k < 3; k++)
                 V[k] = (qd ? qd[k] : 0) + wxr[k];
+            if (sk->has_frame) { // ... in the skeleton's frame; into the world's
+                double Rf[9], Pw[3], Ww[3], Vw[3];
+                memcpy(Rf, R, sizeof Rf);
+                msyn_rot_mul(sk->frame_rotation, Rf, R);
+                msyn_skeleton_from_frame(sk, P, 0, Pw);
+                msyn_skeleton_from_frame(sk, W, 1, Ww);
+                msyn_skeleton_from_frame(sk, V, 1, Vw);
+                memcpy(P, Pw, sizeof Pw), memcpy(W, Ww, sizeof Ww), memcpy(V, Vw, sizeof Vw);
+            }
         } else {
             const double *Rp = rot + 9 * p;
             int d = sk->node_dof[i];

@@ -69,6 +69,10 @@ typedef struct msyn_skeleton_def {
     double gravity;         ///< -z, used only for an owned world (9.81)
     int lazy_kinematic;     ///< 1: drive poses only the kinematic bodies jointed to dynamic
                             ///< ones (the rest on msyn_skeleton_sync); 0 (default): all, each step
+    /// Where the skeleton's own frame (the table's: x forward, y left, z up) sits
+    /// in the world: world = frame_rotation (row-major) * p + frame_origin.
+    /// The default is the identity; an all-zero rotation is taken as identity.
+    double frame_rotation[9], frame_origin[3];
 } msyn_skeleton_def;
 
 /// A built skeleton. Fields are read-only for users.
@@ -98,9 +102,12 @@ typedef struct msyn_skeleton {
     // Node tree (internal): parent node, incoming DOF (-1 weld/root), reference origin and anchor.
     int *node_parent, *node_dof, *node_segment, *node_kin, *node_order;
     double *node_ref, *node_anchor, *node_axis;
+    double frame_rotation[9], frame_origin[3]; ///< as in the def (identity if it was zero)
+    int has_frame;          ///< 0: the frame is the identity (nothing is transformed)
 } msyn_skeleton;
 
-/// Defaults: no bodies, own world, link_fraction 0.01, servo_fmax dInfinity, gravity 9.81.
+/// Defaults: no bodies, own world, link_fraction 0.01, servo_fmax dInfinity, gravity 9.81,
+/// the identity frame.
 msyn_skeleton_def msyn_default_skeleton_def(void);
 /// Validate the table and build the skeleton in the reference pose (all DOF
 /// dynamic, targets zero); NULL with a message in err.
@@ -113,12 +120,21 @@ int msyn_skeleton_find_body(const msyn_skeleton *sk, const char *name);
 int msyn_skeleton_find_dof(const msyn_skeleton *sk, const char *name);
 /// The hinge of a DOF by name (for the muscle layer), or 0.
 dJointID msyn_skeleton_hinge(const msyn_skeleton *sk, const char *dof_name);
-/// Current value of DOF d (hinge angle in rad; root: m or rad, root angles unwrapped near the target).
+/// Current value of DOF d (hinge angle in rad; root: m or rad in the skeleton's frame,
+/// root angles unwrapped near the target).
 double msyn_skeleton_dof(const msyn_skeleton *sk, int d);
 /// World position of the joint centre of segment b (root: its reference point).
+/// Positions and velocities read from ODE are the world's; DOF values, targets
+/// and poses are the skeleton's frame's (msyn_skeleton_to_frame converts).
 void msyn_skeleton_joint_centre(const msyn_skeleton *sk, int b, double out[3]);
 /// World position of the distal end of segment b.
 void msyn_skeleton_distal_end(const msyn_skeleton *sk, int b, double out[3]);
+/// A world point (or, with is_vector, a direction) in the skeleton's frame.
+void msyn_skeleton_to_frame(const msyn_skeleton *sk, const double world[3], int is_vector,
+                            double out[3]);
+/// A point (or direction) of the skeleton's frame in the world.
+void msyn_skeleton_from_frame(const msyn_skeleton *sk, const double frame[3], int is_vector,
+                              double out[3]);
 /// Total mass of every ODE body (segments and links), kg.
 double msyn_skeleton_total_mass(const msyn_skeleton *sk);
 /// Place every body at DOF values q (n_dof) and rates qd (NULL for zero).

@@ -121,6 +121,21 @@ void msyn_throw_sim_reset(msyn_throw_sim *sim, const msyn_model *model, msyn_sta
     sim->cursor = sim->cursor_rate = 0;
 }
 
+int msyn_throw_sim_before_step(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                               int s)
+{
+    const msyn_throw_def *d = &sim->def;
+    int k = sim->sample < d->n_target ? sim->sample : d->n_target - 1;
+    double t = d->target_time[k] + s * d->dt;
+    targets(sim, k, t);
+    msyn_skeleton_drive(d->skeleton, d->dt);
+    if (msyn_apply(model, state, d->dt))
+        return MSYN_EDIVERGED;
+    if (sim->before_step)
+        sim->before_step(sim->step_ctx, t);
+    return 0;
+}
+
 int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                             const double *c, msyn_input_mode mode, double *q_end)
 {
@@ -130,12 +145,8 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
         return MSYN_EINVAL;
     msyn_set_synergy_coeffs(model, state, c, mode);
     for (int s = 0; s < sim->steps_per_sample; s++) {
-        targets(sim, k, d->target_time[k] + s * d->dt);
-        msyn_skeleton_drive(d->skeleton, d->dt);
-        if (msyn_apply(model, state, d->dt))
+        if (msyn_throw_sim_before_step(sim, model, state, s))
             return MSYN_EDIVERGED;
-        if (sim->before_step)
-            sim->before_step(sim->step_ctx, d->target_time[k] + s * d->dt);
         dWorldStep(d->skeleton->world, d->dt);
         if (sim->after_step)
             sim->after_step(sim->step_ctx);

@@ -62,6 +62,15 @@ void msyn_throw_sim_reset(msyn_throw_sim *sim, const msyn_model *model, msyn_sta
 /// flexion angles at the next sample. MSYN_EDIVERGED on a non-finite state.
 int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                             const double *c, msyn_input_mode mode, double *q_end);
+/// The part of step s (0 .. steps_per_sample - 1) of the current interval
+/// (sample; held at the last sample past the end) that comes before the world
+/// is stepped: every DOF's target at that time, the kinematic drive, the muscle
+/// forces from the coefficients last set (msyn_set_synergy_coeffs), the
+/// before_step hook. msyn_throw_sim_interval is msyn_set_synergy_coeffs, then per
+/// step this, dWorldStep, the after_step hook; a host stepping its own world
+/// calls the pieces itself. MSYN_EDIVERGED on a non-finite muscle state.
+int msyn_throw_sim_before_step(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
+                               int s);
 /// Reset, then run every interval with C (n_target x N, row k held over
 /// interval k); q_out (n_target x 3) gets the flexion angles at each sample.
 int msyn_throw_sim_run(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,

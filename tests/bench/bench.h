@@ -17,5 +17,6 @@ void bench_synergy(void);
 void bench_skeleton(void);
 void bench_pipeline(void);
 void bench_throw(void);
+void bench_character(void);
 
 #endif
