@@ -222,6 +222,17 @@ int msyn_character_before_step(msyn_character *c, double dt, char *err, size_t n
     if (msyn_throw_sim_before_step(&c->sim, c->model, c->state, c->step_in_interval))
         return msyn_fail(err, n, MSYN_EDIVERGED, "character: muscle state diverged at %.3f s",
                          c->time);
+    if (c->settling) { // from where the motion left the arm to its recorded end pose
+        const double glide = 0.5;
+        double w = (c->time - c->settle_time) / glide;
+        w = w < 1.0 ? w : 1.0;
+        for (int j = 0; j < 3; j++) {
+            double end = c->target[3 * (c->n_target - 1) + j], from = c->settle_from[j];
+            msyn_skeleton_set_target(c->skeleton, c->sim.def.flexion_dof[j],
+                                     from + w * (end - from), w < 1.0 ? (end - from) / glide : 0.0);
+        }
+        msyn_skeleton_drive(c->skeleton, dt);
+    }
     if (c->has_ball)
         msyn_ball_before_step(&c->ball, c->time);
     return 0;
@@ -237,6 +248,15 @@ int msyn_character_after_step(msyn_character *c, char *err, size_t n)
         c->step_in_interval = 0;
         if (c->sim.sample < c->n_target - 1)
             c->sim.sample++;
+        else if (!c->settling) {
+            c->settling = 1;
+            c->settle_time = c->time;
+            for (int j = 0; j < 3; j++) {
+                int d = c->sim.def.flexion_dof[j];
+                c->settle_from[j] = dJointGetHingeAngle(c->skeleton->dof_joint[d]);
+                msyn_skeleton_set_kinematic(c->skeleton, d, 1);
+            }
+        }
     }
     for (int j = 0; j < 3; j++) {
         dJointID h = c->skeleton->dof_joint[c->sim.def.flexion_dof[j]];
@@ -252,8 +272,8 @@ int msyn_character_near(dGeomID a, dGeomID b)
 {
     if (msyn_ball_near(a, b))
         return 1;
-    int ours = (!dGeomIsSpace(a) && (dGeomGetCategoryBits(a) & MSYN_CATEGORY_CHARACTER)) ||
-               (!dGeomIsSpace(b) && (dGeomGetCategoryBits(b) & MSYN_CATEGORY_CHARACTER));
+    int ours = (!dGeomIsSpace(a) && dGeomGetCategoryBits(a) == MSYN_CATEGORY_CHARACTER) ||
+               (!dGeomIsSpace(b) && dGeomGetCategoryBits(b) == MSYN_CATEGORY_CHARACTER);
     return ours; // a segment's pair with anything but a ball: no contact
 }
 

@@ -32,7 +32,8 @@
 
 MSYN_BEGIN_DECLS
 
-/// The category bit of every segment geom of a character.
+/// The category bits of every segment geom of a character, exactly (as
+/// MSYN_CATEGORY_BALL: a host's geoms must not carry exactly this value).
 #define MSYN_CATEGORY_CHARACTER (1ul << 29)
 
 enum { MSYN_CHARACTER_MAX_SYNERGIES = 16 };
@@ -72,6 +73,8 @@ typedef struct msyn_character {
     double *W;
     int has_ball;
     msyn_ball ball;
+    int settling;             ///< 1 once the motion has ended (see before_step)
+    double settle_from[3], settle_time; ///< flexion angles (rad) and time when it ended
     int step_in_interval;     ///< steps done in the current control interval
     long steps;               ///< steps done in all
     double time;              ///< s since the motion's start
@@ -106,6 +109,9 @@ msyn_character *msyn_character_create(const msyn_character_def *def, char *err, 
 void msyn_character_destroy(msyn_character *c);
 /// Before the host's world step of dt (the def's): targets, kinematic drive,
 /// muscle forces, ball release. 0, MSYN_EINVAL (another dt) or MSYN_EDIVERGED.
+/// When the motion has ended, the character settles: its flexions turn
+/// kinematic where they are and glide to the recorded last pose over 0.5 s
+/// (an arm left to its last excitations would keep swinging against its stops).
 int msyn_character_before_step(msyn_character *c, double dt, char *err, size_t err_len);
 /// After the host's world step: ball landing, time. 0 or MSYN_EDIVERGED (a
 /// flexion angle or rate no longer finite or beyond 100 rad/s).

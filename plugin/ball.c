@@ -356,9 +356,11 @@ static int ball_pair(msyn_ball *ball, dGeomID mine, dGeomID other)
 
 int msyn_ball_near(dGeomID a, dGeomID b)
 {
-    int ball_a = !dGeomIsSpace(a) && (dGeomGetCategoryBits(a) & MSYN_CATEGORY_BALL) &&
+    // a ball's geom carries exactly this category (a host's geoms keep ODE's
+    // default, all bits) and points at its ball
+    int ball_a = !dGeomIsSpace(a) && dGeomGetCategoryBits(a) == MSYN_CATEGORY_BALL &&
                  dGeomGetClass(a) == dSphereClass;
-    int ball_b = !dGeomIsSpace(b) && (dGeomGetCategoryBits(b) & MSYN_CATEGORY_BALL) &&
+    int ball_b = !dGeomIsSpace(b) && dGeomGetCategoryBits(b) == MSYN_CATEGORY_BALL &&
                  dGeomGetClass(b) == dSphereClass;
     if (!ball_a && !ball_b)
         return 0;

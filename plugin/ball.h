@@ -49,8 +49,9 @@ typedef struct msyn_ball_def {
                              ///< an all-zero rotation is the identity
 } msyn_ball_def;
 
-/// The category bit of every ball geom in a host's space (dGeomSetCategoryBits):
-/// how msyn_ball_near tells a ball's pairs from the host's.
+/// The category bits of every ball geom in a host's space (dGeomSetCategoryBits),
+/// exactly: how msyn_ball_near tells a ball's pairs from the host's. A host's
+/// geoms must not carry exactly this value (ODE's default is all bits).
 #define MSYN_CATEGORY_BALL (1ul << 30)
 
 /// What happened to the ball.
