@@ -217,12 +217,34 @@ static void bad_definitions(void **s)
     host_free(&h);
 }
 
+// The host's pairs stay the host's: geoms with ODE's default bits (a sphere
+// too) are not taken for a ball or a segment; a segment's pair is dropped.
+static void near_sorts_pairs(void **s)
+{
+    (void)s;
+    const double up[3] = {0, 0, 1};
+    host h = host_make(up);
+    dGeomID box = dCreateBox(h.space, 1, 1, 1), sphere = dCreateSphere(h.space, 0.1);
+    dGeomID ground = dCreatePlane(h.space, 0, 0, 1, 0);
+    assert_int_equal(msyn_character_near(box, ground), 0);
+    assert_int_equal(msyn_character_near(sphere, box), 0);
+    msyn_character_def d = twin_def(h.world, h.space);
+    char err[256];
+    msyn_character *c = msyn_character_create(&d, err, sizeof err);
+    assert_non_null(c);
+    assert_int_equal(msyn_character_near(c->skeleton->geom[0], box), 1);
+    assert_int_equal(msyn_character_near(box, c->ball.geom), 1); // held: no contact, but ours
+    msyn_character_destroy(c);
+    host_free(&h);
+}
+
 int main(void)
 {
     dInitODE2(0);
     const struct CMUnitTest tests[] = {cmocka_unit_test(z_up_matches_offline),
                                        cmocka_unit_test(y_up_two_characters),
-                                       cmocka_unit_test(bad_definitions)};
+                                       cmocka_unit_test(bad_definitions),
+                                       cmocka_unit_test(near_sorts_pairs)};
     int rc = cmocka_run_group_tests(tests, setup, teardown);
     dCloseODE();
     return rc;
