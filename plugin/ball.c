@@ -115,6 +115,12 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
                 return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_rotation is not a rotation");
     if (!isfinite(def->frame_origin[0] + def->frame_origin[1] + def->frame_origin[2]))
         return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_origin is not finite");
+    if (def->body && !def->space)
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: a host's ball body needs the host's space");
+    for (int i = 0; def->body && i < dBodyGetNumJoints(def->body); i++)
+        if (dJointGetType(dBodyGetJoint(def->body, i)) == dJointTypeFixed)
+            return msyn_fail(err, n, MSYN_EINVAL,
+                             "ball: body is already held by a grip (a second thrower of one ball?)");
     if (def->space && def->target_distance > 0)
         return msyn_fail(err, n, MSYN_EINVAL,
                          "ball: target_distance must be 0 in a host's space (the host places targets)");
@@ -144,10 +150,13 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
     ball->contacts.on_contact = on_contact;
     ball->contacts.ctx = ball;
 
-    ball->body = dBodyCreate(world);
-    dMass m;
-    dMassSetSphereTotal(&m, def->mass, def->radius);
-    dBodySetMass(ball->body, &m);
+    ball->own_body = !def->body;
+    ball->body = def->body ? def->body : dBodyCreate(world);
+    if (ball->own_body) {
+        dMass m;
+        dMassSetSphereTotal(&m, def->mass, def->radius);
+        dBodySetMass(ball->body, &m);
+    }
     dVector3 p, v;
     dBodyGetRelPointPos(hand, def->grip_offset[0], def->grip_offset[1], def->grip_offset[2], p);
     dBodyGetRelPointVel(hand, def->grip_offset[0], def->grip_offset[1], def->grip_offset[2], v);
@@ -205,7 +214,7 @@ void msyn_ball_destroy(msyn_ball *ball)
         dGeomDestroy(ball->geom); // the host's space stays
     else if (ball->space)
         dSpaceDestroy(ball->space); // destroys the geoms (cleanup mode on)
-    if (ball->body)
+    if (ball->body && ball->own_body)
         dBodyDestroy(ball->body);
     memset(ball, 0, sizeof *ball);
 }

@@ -45,6 +45,8 @@ typedef struct msyn_ball_def {
     double min_release_speed;///< peak detection ignores speeds below this (m/s)
     dSpaceID space;          ///< host's space (borrowed), or 0: the ball's own, with a ground plane
     const void *owner;       ///< with a host space: the thrower; geoms whose data is owner are not hit
+    dBodyID body;            ///< with a host space: the host's own ball body (its mass as set), or 0:
+                             ///< the ball makes one; it must not be held by another grip
     double frame_rotation[9], frame_origin[3]; ///< thrower frame in the world (world = R p + o);
                              ///< an all-zero rotation is the identity
 } msyn_ball_def;
@@ -85,6 +87,7 @@ typedef struct msyn_ball {
     double prev_along;       ///< hand-point speed along direction at the last step
     int touched;             ///< set by the contact callback this step
     int host;                ///< 1: in a host's space
+    int own_body;            ///< 1: the ball made its body (and destroys it)
     int has_frame;           ///< 0: the thrower's frame is the world's
     double touch_height;     ///< host space: lowest contact height (frame z) this step
     double cur_pos[3], cur_vel[3], cur_time; ///< host space: state at this step's start

@@ -209,11 +209,17 @@ static void bad_definitions(void **s)
     assert_null(msyn_character_create(&d, err, sizeof err));
     assert_non_null(strstr(err, "space"));
     d = twin_def(h.world, h.space);
+    d.ball.body = dBodyCreate(h.world); // the game's own ball
     msyn_character *c = msyn_character_create(&d, err, sizeof err);
     assert_non_null(c);
+    assert_ptr_equal(c->ball.body, d.ball.body);
     assert_int_equal(msyn_character_before_step(c, 0.001, err, sizeof err), MSYN_EINVAL);
     assert_non_null(strstr(err, "dt 0.001"));
+    assert_null(msyn_character_create(&d, err, sizeof err)); // a second thrower of that ball
+    assert_non_null(strstr(err, "already held"));
     msyn_character_destroy(c);
+    assert_int_equal(dBodyGetNumJoints(d.ball.body), 0); // released; the body is the game's
+    dBodyDestroy(d.ball.body);
     host_free(&h);
 }
 
