@@ -1,6 +1,6 @@
 // msyn throw: the recorded twin's throw with a ball in the right hand, and
 // throws to new targets by adapting the synergy coefficients C(t) (W fixed)
-// and the release time (demos/skel_throw.h).
+// and the release time (plugin/skel_throw.h, models/twin_throw.h).
 #include "cli.h"
 #include "csv_table.h"
 #include "json_file.h"
@@ -8,6 +8,7 @@
 #include "skel_throw.h"
 #include "throw_frames.h"
 #include "throw_input.h"
+#include "twin_throw.h"
 
 #include <getopt.h>
 #include <json.h>
@@ -56,7 +57,8 @@ static void help(FILE *fp)
             "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
 }
 
-static json_object *ball_json(const msyn_skel_throw_result *r, double D, int n)
+// A throw's report; hit: within hit_radius of the target centre.
+static json_object *ball_json(const msyn_skel_throw_result *r, double D, int n, double hit_radius)
 {
     const msyn_ball_report *b = &r->report;
     const msyn_skel_throw_change *c = &r->change;
@@ -74,7 +76,7 @@ static json_object *ball_json(const msyn_skel_throw_result *r, double D, int n)
     NUM("landing_error_m", b->landed && D > 0 ? b->landing_error_m : NAN);
     NUM("flight_time_s", b->landed ? b->flight_time_s : NAN);
     if (D > 0)
-        json_object_object_add(o, "hit", json_object_new_boolean(b->landed && b->landing_error_m < 0.1));
+        json_object_object_add(o, "hit", json_object_new_boolean(b->landed && b->landing_error_m < hit_radius));
     json_object_object_add(o, "c_form", json_object_new_string(c->bursts ? "bursts" : "scaled"));
     if (!c->bursts) {
         json_object *g = json_object_new_array(), *sh = json_object_new_array();
@@ -140,16 +142,24 @@ static int write_path(const char *path, const msyn_skel_throw_result *r, char *e
 
 // Ball paths (distance ahead vs height), then one panel of c_j(t) per throw:
 // recorded dashed, adapted solid.
-static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_throw_result *r,
-                const double *D, int nt, char *err, size_t n)
-{
-    static double px[MAX_TARGETS][400], pz[MAX_TARGETS][400];
-    static double ct[MAX_TARGETS + 1][MSYN_ST_NMAX][400], tt[400];
-    static char lab[MAX_TARGETS][32], title[MAX_TARGETS][64];
-    static const char *const cname[MSYN_ST_NMAX] = {"c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8"};
+typedef struct plot_data {
+    double px[MAX_TARGETS][MSYN_ST_PATH_MAX], pz[MAX_TARGETS][MSYN_ST_PATH_MAX];
+    double ct[MAX_TARGETS + 1][MSYN_ST_NMAX][400], tt[400];
+    char lab[MAX_TARGETS][32], title[MAX_TARGETS][64];
     msyn_series ps[MAX_TARGETS], cs[MAX_TARGETS][2 * MSYN_ST_NMAX];
-    int N = s->n_syn;
     msyn_panel p[1 + MAX_TARGETS];
+} plot_data;
+
+static int plot_into(plot_data *d, const char *path, const msyn_skel_throw *s,
+                     const msyn_skel_throw_result *r, const double *D, int nt, char *err, size_t n)
+{
+    static const char *const cname[MSYN_ST_NMAX] = {"c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8"};
+    double (*px)[MSYN_ST_PATH_MAX] = d->px, (*pz)[MSYN_ST_PATH_MAX] = d->pz, (*ct)[MSYN_ST_NMAX][400] = d->ct;
+    double *tt = d->tt;
+    char (*lab)[32] = d->lab, (*title)[64] = d->title;
+    msyn_series *ps = d->ps, (*cs)[2 * MSYN_ST_NMAX] = d->cs;
+    msyn_panel *p = d->p;
+    int N = s->n_syn;
     int m = s->n_target < 400 ? s->n_target : 400;
     const msyn_ball_def *bd = &s->ball_def;
     for (int k = 0; k < m; k++)
@@ -182,11 +192,53 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
     return msyn_plot_lines(path, 700 * cols, 450 * rows, p, 1 + nt, cols, err, n);
 }
 
-int msyn_cmd_throw(int argc, char **argv)
+static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_throw_result *r,
+                const double *D, int nt, char *err, size_t n)
 {
-    double D[MAX_TARGETS] = {0}, release = -1, restitution = 0.5, friction = 0.6;
-    int nt = 0, frames = 0;
-    const char *out = NULL, *report = NULL;
+    plot_data *d = calloc(1, sizeof *d);
+    if (!d)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    int rc = plot_into(d, path, s, r, D, nt, err, n);
+    free(d);
+    return rc;
+}
+
+// Everything one `msyn throw` holds (on the heap: the throw and its results are large).
+typedef struct throw_run {
+    double D[MAX_TARGETS], release, restitution, friction;
+    int nt, frames, from_twin, given;
+    const char *out, *report;
+    msyn_throw_input source;
+    msyn_skel_throw_options opt;  // the fits' (the defaults)
+    msyn_skel_throw s;
+    msyn_skel_throw_result res[MAX_TARGETS], nominal;
+} throw_run;
+
+// --target-distance D[,D...] into r->D; 0 or an exit status.
+static int parse_targets(throw_run *r, const char *arg)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", arg);
+    r->nt = 0;
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+        if (r->nt == MAX_TARGETS) {
+            fprintf(stderr, "msyn throw: --target-distance: at most %d targets\n", MAX_TARGETS);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        if (msyn_cli_double("throw", "target-distance", tok, &r->D[r->nt]))
+            return MSYN_EXIT_BAD_INPUT;
+        if (!(r->D[r->nt] > 0 && r->D[r->nt] <= 50)) {
+            fprintf(stderr, "msyn throw: --target-distance %g must be in (0, 50] m\n", r->D[r->nt]);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        r->nt++;
+    }
+    return 0;
+}
+
+// The options into r; -1 to go on, else the exit status (help, or a bad option).
+static int parse_options(throw_run *r, int argc, char **argv)
+{
     static const struct option opts[] = {
         {"from-twin", no_argument, 0, 'T'},          {"target-distance", required_argument, 0, 'D'},
         {"release-time", required_argument, 0, 'r'}, {"restitution", required_argument, 0, 'e'},
@@ -196,232 +248,268 @@ int msyn_cmd_throw(int argc, char **argv)
         {"coeffs", required_argument, 0, 'C'},       {"params", required_argument, 0, 'P'},
         {"recorded", required_argument, 0, 'Q'},     {"kinematics", required_argument, 0, 'K'},
         {0, 0, 0, 0}};
-    static msyn_throw_input source;
-    memset(&source, 0, sizeof source);
-    source.recorded = "models/data/twin/target.csv";
-    source.kinematics = "models/data/twin/kinematics.csv";
-    int from_twin = 0;
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        int bad = 0;
         switch (c) {
-        case 'T': from_twin = 1; break;
-        case 'W': source.synergies = optarg; break;
-        case 'C': source.coeffs = optarg; break;
-        case 'P': source.params = optarg; break;
-        case 'Q': source.recorded = optarg; break;
-        case 'K': source.kinematics = optarg; break;
-        case 'F': frames = 1; break;
-        case 'D': {
-            char buf[256];
-            snprintf(buf, sizeof buf, "%s", optarg);
-            nt = 0;
-            for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-                if (nt == MAX_TARGETS) {
-                    fprintf(stderr, "msyn throw: --target-distance: at most %d targets\n", MAX_TARGETS);
-                    return MSYN_EXIT_BAD_INPUT;
-                }
-                if (msyn_cli_double("throw", "target-distance", tok, &D[nt]))
-                    return MSYN_EXIT_BAD_INPUT;
-                if (!(D[nt] > 0 && D[nt] <= 50)) {
-                    fprintf(stderr, "msyn throw: --target-distance %g must be in (0, 50] m\n", D[nt]);
-                    return MSYN_EXIT_BAD_INPUT;
-                }
-                nt++;
-            }
-            break;
-        }
-        case 'r':
-            if (msyn_cli_double("throw", "release-time", optarg, &release))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'e':
-            if (msyn_cli_double("throw", "restitution", optarg, &restitution))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'f':
-            if (msyn_cli_double("throw", "friction", optarg, &friction))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'R': report = optarg; break;
-        case 'o': out = optarg; break;
+        case 'T': r->from_twin = 1; break;
+        case 'W': r->source.synergies = optarg; break;
+        case 'C': r->source.coeffs = optarg; break;
+        case 'P': r->source.params = optarg; break;
+        case 'Q': r->source.recorded = optarg; break;
+        case 'K': r->source.kinematics = optarg; break;
+        case 'F': r->frames = 1; break;
+        case 'D': bad = parse_targets(r, optarg); break;
+        case 'r': bad = msyn_cli_double("throw", "release-time", optarg, &r->release); break;
+        case 'e': bad = msyn_cli_double("throw", "restitution", optarg, &r->restitution); break;
+        case 'f': bad = msyn_cli_double("throw", "friction", optarg, &r->friction); break;
+        case 'R': r->report = optarg; break;
+        case 'o': r->out = optarg; break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
         default: help(stderr); return MSYN_EXIT_BAD_INPUT;
         }
+        if (bad)
+            return MSYN_EXIT_BAD_INPUT;
     }
-    if (!out || optind < argc) {
-        fprintf(stderr, "msyn throw: %s\n", out ? "unexpected argument" : "--out DIR is required");
+    if (!r->out || optind < argc) {
+        fprintf(stderr, "msyn throw: %s\n", r->out ? "unexpected argument" : "--out DIR is required");
         return MSYN_EXIT_BAD_INPUT;
     }
-    int given = !!source.synergies + !!source.coeffs + !!source.params;
-    if (given && given < 3) {
-        fprintf(stderr, "msyn throw: --synergies, --coeffs and --params go together\n");
-        return MSYN_EXIT_BAD_INPUT;
-    }
-    if (given && from_twin) {
-        fprintf(stderr, "msyn throw: give --from-twin or --synergies/--coeffs/--params, not both\n");
-        return MSYN_EXIT_BAD_INPUT;
-    }
-    if (!(restitution >= 0 && restitution <= 1) || !(friction >= 0)) {
-        fprintf(stderr, "msyn throw: --restitution must be in [0, 1], --friction >= 0\n");
-        return MSYN_EXIT_BAD_INPUT;
-    }
-    if (nt && release >= 0) {
-        fprintf(stderr, "msyn throw: --release-time is adapted with --target-distance; give one\n");
-        return MSYN_EXIT_BAD_INPUT;
-    }
-    if (release != -1 && !(release >= 0 && release <= 60)) {
-        fprintf(stderr, "msyn throw: --release-time must be in [0, 60] s (within the throw)\n");
-        return MSYN_EXIT_BAD_INPUT;
-    }
+    return -1;
+}
+
+// The options that go together; 0 or an exit status.
+static int check_options(throw_run *r)
+{
+    const char *msg = NULL;
+    r->given = !!r->source.synergies + !!r->source.coeffs + !!r->source.params;
+    if (r->given && r->given < 3)
+        msg = "--synergies, --coeffs and --params go together";
+    else if (r->given && r->from_twin)
+        msg = "give --from-twin or --synergies/--coeffs/--params, not both";
+    else if (!(r->restitution >= 0 && r->restitution <= 1) || !(r->friction >= 0))
+        msg = "--restitution must be in [0, 1], --friction >= 0";
+    else if (r->nt && r->release >= 0)
+        msg = "--release-time is adapted with --target-distance; give one";
+    else if (r->release != -1 && !(r->release >= 0 && r->release <= 60))
+        msg = "--release-time must be in [0, 60] s (within the throw)";
+    if (msg)
+        fprintf(stderr, "msyn throw: %s\n", msg);
+    return msg ? MSYN_EXIT_BAD_INPUT : 0;
+}
+
+// The throw, from the files or the twin; 0 or an exit status.
+static int prepare(throw_run *r)
+{
     char err[512];
-    static msyn_skel_throw s;
-    msyn_skel_throw_def def;
     int rc;
-    if (given) {
-        if ((rc = msyn_throw_input_load(&source, MSYN_ST_DT, &def))) {
-            msyn_throw_input_free(&source);
+    if (r->given) {
+        msyn_skel_throw_def def = msyn_character_skel_throw_def();
+        if ((rc = msyn_throw_input_load(&r->source, &def)))
             return rc;
-        }
-        rc = msyn_skel_throw_init(&s, &def, err, sizeof err);
+        rc = msyn_skel_throw_init(&r->s, &def, err, sizeof err);
     } else {
-        rc = msyn_skel_throw_init_twin(&s, err, sizeof err);
+        rc = msyn_skel_throw_init_twin(&r->s, err, sizeof err);
     }
     if (rc) {
-        if (given) // the model is the user's: say which files made it
-            fprintf(stderr, "msyn throw: %s (%s, %s, %s)\n", err, source.params, source.synergies,
-                    source.coeffs);
+        if (r->given) // the model is the user's: say which files made it
+            fprintf(stderr, "msyn throw: %s (%s, %s, %s)\n", err, r->source.params,
+                    r->source.synergies, r->source.coeffs);
         else
             fprintf(stderr, "msyn throw: %s\n", err);
-        msyn_throw_input_free(&source);
-        return rc == MSYN_EINVAL || (given && rc == MSYN_EDIVERGED) ? MSYN_EXIT_BAD_INPUT
-                                                                    : MSYN_EXIT_INTERNAL;
+        return rc == MSYN_EINVAL || (r->given && rc == MSYN_EDIVERGED) ? MSYN_EXIT_BAD_INPUT
+                                                                       : MSYN_EXIT_INTERNAL;
     }
-    double t_end = s.target_time[s.n_target - 1];
-    if (release > t_end) {
-        fprintf(stderr, "msyn throw: --release-time %g s is after the throw's end (%g s)\n", release,
-                t_end);
-        msyn_skel_throw_free(&s);
-        msyn_throw_input_free(&source);
+    double t_end = r->s.target_time[r->s.n_target - 1];
+    if (r->release > t_end) {
+        fprintf(stderr, "msyn throw: --release-time %g s is after the throw's end (%g s)\n",
+                r->release, t_end);
         return MSYN_EXIT_BAD_INPUT;
     }
-    s.ball_def.restitution = restitution;
-    s.ball_def.friction = friction;
-    static msyn_skel_throw_result res[MAX_TARGETS], nominal;
-    rc = msyn_skel_throw_eval(&s, NULL, release, 0.0, &nominal);
-    for (int i = 0; !rc && i < nt; i++)
-        rc = msyn_skel_throw_fit(&s, D[i], &res[i], err, sizeof err);
+    r->s.ball_def.restitution = r->restitution;
+    r->s.ball_def.friction = r->friction;
+    return 0;
+}
+
+// The recorded throw, then a fit per target; 0 or an exit status.
+static int run(throw_run *r)
+{
+    char err[512] = "";
+    int rc = msyn_skel_throw_eval(&r->s, NULL, r->release, 0.0, &r->nominal);
+    for (int i = 0; !rc && i < r->nt; i++)
+        rc = msyn_skel_throw_fit(&r->s, r->D[i], &r->opt, &r->res[i], err, sizeof err);
     if (rc) {
         fprintf(stderr, "msyn throw: %s\n", err[0] ? err : msyn_strerror(rc));
-        msyn_skel_throw_free(&s);
-        msyn_throw_input_free(&source);
         return MSYN_EXIT_INTERNAL;
     }
-    const msyn_ball_report *b = &nominal.report;
+    return 0;
+}
+
+// A fitted C(t) on one line: bursts (s) or gains and shifts (ms).
+static void print_change(const msyn_skel_throw_change *c, int N)
+{
+    if (c->bursts) { // C(t) made anew
+        printf("C(t) of bursts (s)");
+        for (int j = 0; j < N; j++) {
+            printf(" c%d", j + 1);
+            int any = 0;
+            for (int k = 0; k < MSYN_ST_BURSTS; k++)
+                if (c->burst_len[j][k] > 0)
+                    printf("%s%.2f-%.2f", any++ ? "," : " ", c->burst_on[j][k],
+                           c->burst_on[j][k] + c->burst_len[j][k]);
+            if (!any)
+                printf(" -");
+        }
+    } else {
+        printf("gains");
+        for (int j = 0; j < N; j++)
+            printf(" %.2f", c->gain[j]);
+        printf(", shifts (ms)");
+        for (int j = 0; j < N; j++)
+            printf(" %.0f", 1e3 * c->shift[j]);
+    }
+}
+
+// The recorded throw and each target's, on stdout; returns the targets hit.
+static int print_summary(const throw_run *r)
+{
+    const msyn_ball_report *b = &r->nominal.report;
     printf("recorded throw (%s): release %.3f s at %.2f m/s, %.1f deg, %.2f m high; lands %.3f m "
-           "ahead after %.3f s\n", given ? "calibrated model" : "the twin's truth",
+           "ahead after %.3f s\n", r->given ? "calibrated model" : "the twin's truth",
            b->release_time_s, b->release_speed_mps, b->release_angle_deg, b->release_pos[2],
            b->landing_distance_m, b->flight_time_s);
     int hits = 0;
-    for (int i = 0; i < nt; i++) {
-        b = &res[i].report;
-        int hit = b->landed && b->landing_error_m < 0.1;
+    for (int i = 0; i < r->nt; i++) {
+        b = &r->res[i].report;
+        int hit = b->landed && b->landing_error_m < r->opt.hit_radius;
         hits += hit;
-        const msyn_skel_throw_change *c = &res[i].change;
-        printf("target %.2f m: ", D[i]);
-        if (c->bursts) { // C(t) made anew
-            printf("C(t) of bursts (s)");
-            for (int j = 0; j < s.n_syn; j++) {
-                printf(" c%d", j + 1);
-                int any = 0;
-                for (int k = 0; k < MSYN_ST_BURSTS; k++)
-                    if (c->burst_len[j][k] > 0)
-                        printf("%s%.2f-%.2f", any++ ? "," : " ", c->burst_on[j][k],
-                               c->burst_on[j][k] + c->burst_len[j][k]);
-                if (!any)
-                    printf(" -");
-            }
-        } else {
-            printf("gains");
-            for (int j = 0; j < s.n_syn; j++)
-                printf(" %.2f", c->gain[j]);
-            printf(", shifts (ms)");
-            for (int j = 0; j < s.n_syn; j++)
-                printf(" %.0f", 1e3 * c->shift[j]);
-        }
+        printf("target %.2f m: ", r->D[i]);
+        print_change(&r->res[i].change, r->s.n_syn);
         printf(" (C change %.3f RMS), release %.3f s at %.2f m/s, %.1f deg; lands %.3f m ahead, "
-               "%.3f m from the centre: %s\n", res[i].c_change_rms, b->release_time_s,
+               "%.3f m from the centre: %s\n", r->res[i].c_change_rms, b->release_time_s,
                b->release_speed_mps, b->release_angle_deg, b->landing_distance_m, b->landing_error_m,
                hit ? "hit (within 10 cm)" : "MISSED (more than 10 cm)");
     }
-    if (msyn_cli_mkdir("throw", out)) {
-        msyn_skel_throw_free(&s);
-        msyn_throw_input_free(&source);
-        return MSYN_EXIT_BAD_INPUT;
-    }
+    return hits;
+}
+
+// DIR/report.json (or --report); 0 or a negative code with a message.
+static int write_report(const throw_run *r, int hits, char *err, size_t n)
+{
     char path[4096];
+    int N = r->s.n_syn, nt = r->nt;
     json_object *o = json_object_new_object();
-    json_object_object_add(o, "model", json_object_new_string(source.synergies ? "calibrated" : "twin"));
-    json_object_object_add(o, "recorded", ball_json(&nominal, 0, s.n_syn));
+    json_object_object_add(o, "model", json_object_new_string(r->source.synergies ? "calibrated" : "twin"));
+    json_object_object_add(o, "recorded", ball_json(&r->nominal, 0, N, r->opt.hit_radius));
     json_object *arr = json_object_new_array();
     for (int i = 0; i < nt; i++)
-        json_object_array_add(arr, ball_json(&res[i], D[i], s.n_syn));
+        json_object_array_add(arr, ball_json(&r->res[i], r->D[i], N, r->opt.hit_radius));
     json_object_object_add(o, "targets", arr);
     json_object_object_add(o, "targets_hit", json_object_new_int(hits));
     // the first throw's fields at the top level: the target's if any, else the recorded one's
-    json_object *first = ball_json(nt ? &res[0] : &nominal, nt ? D[0] : 0, s.n_syn);
+    json_object *first = ball_json(nt ? &r->res[0] : &r->nominal, nt ? r->D[0] : 0, N, r->opt.hit_radius);
     json_object_object_foreach(first, key, val) json_object_object_add(o, key, json_object_get(val));
     json_object_put(first);
-    rc = msyn_json_write_file(report ? report : msyn_cli_path(path, sizeof path, out, "report.json"),
-                              o, err, sizeof err);
+    int rc = msyn_json_write_file(r->report ? r->report : msyn_cli_path(path, sizeof path, r->out,
+                                                                          "report.json"),
+                                  o, err, n);
     json_object_put(o);
-    if (!rc)
-        rc = write_C(msyn_cli_path(path, sizeof path, out, "C_recorded.csv"), &s, NULL, err, sizeof err);
-    for (int i = 0; !rc && i < nt; i++) {
+    return rc;
+}
+
+// The CSVs and throws.png; 0 or a negative code with a message.
+static int write_files(const throw_run *r, char *err, size_t n)
+{
+    char path[4096];
+    const char *out = r->out;
+    int rc = write_C(msyn_cli_path(path, sizeof path, out, "C_recorded.csv"), &r->s, NULL, err, n);
+    for (int i = 0; !rc && i < r->nt; i++) {
         char name[64];
-        snprintf(name, sizeof name, "C_adapted_%gm.csv", D[i]);
-        rc = write_C(msyn_cli_path(path, sizeof path, out, name), &s, &res[i], err, sizeof err);
-        snprintf(name, sizeof name, "ball_path_%gm.csv", D[i]);
+        snprintf(name, sizeof name, "C_adapted_%gm.csv", r->D[i]);
+        rc = write_C(msyn_cli_path(path, sizeof path, out, name), &r->s, &r->res[i], err, n);
+        snprintf(name, sizeof name, "ball_path_%gm.csv", r->D[i]);
         if (!rc)
-            rc = write_path(msyn_cli_path(path, sizeof path, out, name), &res[i], err, sizeof err);
+            rc = write_path(msyn_cli_path(path, sizeof path, out, name), &r->res[i], err, n);
     }
+    msyn_cli_path(path, sizeof path, out, "throws.png");
+    if (!rc && r->nt)
+        rc = plot(path, &r->s, r->res, r->D, r->nt, err, n);
+    else if (!rc)
+        rc = plot(path, &r->s, &r->nominal, &r->nominal.report.landing_distance_m, 1, err, n);
+    return rc;
+}
+
+// --frames: the first throw again, captured from 0.5 s on; 0 or a negative code with a message.
+static int write_frames(throw_run *r, char *err, size_t n)
+{
+    msyn_frames *fr = calloc(1, sizeof *fr);
+    msyn_skel_throw_result *again = malloc(sizeof *again);
+    int rc = fr && again ? 0 : msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     if (!rc) {
-        if (nt)
-            rc = plot(msyn_cli_path(path, sizeof path, out, "throws.png"), &s, res, D, nt, err, sizeof err);
-        else
-            rc = plot(msyn_cli_path(path, sizeof path, out, "throws.png"), &s, &nominal,
-                      &nominal.report.landing_distance_m, 1, err, sizeof err);
-    }
-    if (!rc && frames) { // the first throw again, captured from 0.5 s on
-        static msyn_frames fr;
-        static msyn_skel_throw_result again;
-        memset(&fr, 0, sizeof fr);
-        fr.t_from = 0.5;
-        s.on_sample = msyn_frames_capture;
-        s.sample_ctx = &fr;
-        rc = nt ? msyn_skel_throw_eval(&s, &res[0].change, res[0].report.release_time_s, D[0], &again)
-                : msyn_skel_throw_eval(&s, NULL, release, 0.0, &again);
-        s.on_sample = NULL;
-        char title[128], fdir[4096], gpath[4096];
-        if (nt)
-            snprintf(title, sizeof title, "throw to a %.1f m target (landed %.2f m)", D[0],
-                     again.report.landing_distance_m);
-        else
-            snprintf(title, sizeof title, "recorded throw (landed %.2f m)", again.report.landing_distance_m);
-        msyn_cli_path(fdir, sizeof fdir, out, "frames");
+        fr->t_from = 0.5;
+        r->s.on_sample = msyn_frames_capture;
+        r->s.sample_ctx = fr;
+        rc = r->nt ? msyn_skel_throw_eval(&r->s, &r->res[0].change, r->res[0].report.release_time_s,
+                                          r->D[0], again)
+                   : msyn_skel_throw_eval(&r->s, NULL, r->release, 0.0, again);
+        r->s.on_sample = NULL;
         if (rc)
-            snprintf(err, sizeof err, "the throw for the frames failed");
-        else if (msyn_cli_mkdir("throw", fdir))
-            rc = MSYN_EIO, snprintf(err, sizeof err, "cannot create the frames directory");
-        else
-            rc = msyn_frames_write(&fr, fdir, 2, msyn_cli_path(path, sizeof path, out, "strip.png"),
-                                   msyn_cli_path(gpath, sizeof gpath, out, "throw.gif"), title, err,
-                                   sizeof err);
+            rc = msyn_fail(err, n, rc, "the throw for the frames failed");
     }
-    msyn_skel_throw_free(&s);
-    msyn_throw_input_free(&source);
+    char title[128], fdir[4096], path[4096], gpath[4096];
+    if (!rc && r->nt)
+        snprintf(title, sizeof title, "throw to a %.1f m target (landed %.2f m)", r->D[0],
+                 again->report.landing_distance_m);
+    else if (!rc)
+        snprintf(title, sizeof title, "recorded throw (landed %.2f m)", again->report.landing_distance_m);
+    msyn_cli_path(fdir, sizeof fdir, r->out, "frames");
+    if (!rc && msyn_cli_mkdir("throw", fdir))
+        rc = msyn_fail(err, n, MSYN_EIO, "cannot create the frames directory");
+    else if (!rc)
+        rc = msyn_frames_write(fr, fdir, 2, msyn_cli_path(path, sizeof path, r->out, "strip.png"),
+                               msyn_cli_path(gpath, sizeof gpath, r->out, "throw.gif"), title, err, n);
+    free(fr), free(again);
+    return rc;
+}
+
+// Parse, prepare, fit, write; the exit status.
+static int throw_main(throw_run *r, int argc, char **argv)
+{
+    int status = parse_options(r, argc, argv);
+    if (status >= 0)
+        return status;
+    if ((status = check_options(r)) || (status = prepare(r)) || (status = run(r)))
+        return status;
+    int hits = print_summary(r);
+    if (msyn_cli_mkdir("throw", r->out))
+        return MSYN_EXIT_BAD_INPUT;
+    char err[512];
+    int rc = write_report(r, hits, err, sizeof err);
+    if (!rc)
+        rc = write_files(r, err, sizeof err);
+    if (!rc && r->frames)
+        rc = write_frames(r, err, sizeof err);
     if (rc) {
         fprintf(stderr, "msyn throw: %s\n", err);
         return MSYN_EXIT_INTERNAL;
     }
     return MSYN_EXIT_OK;
+}
+
+int msyn_cmd_throw(int argc, char **argv)
+{
+    throw_run *r = calloc(1, sizeof *r);
+    if (!r) {
+        fprintf(stderr, "msyn throw: out of memory\n");
+        return MSYN_EXIT_INTERNAL;
+    }
+    r->release = -1, r->restitution = 0.5, r->friction = 0.6;
+    r->opt = msyn_default_skel_throw_options();
+    r->source.recorded = "models/data/twin/target.csv";
+    r->source.kinematics = "models/data/twin/kinematics.csv";
+    int status = throw_main(r, argc, argv);
+    msyn_skel_throw_free(&r->s);
+    msyn_throw_input_free(&r->source);
+    free(r);
+    return status;
 }

@@ -1,6 +1,8 @@
 #include "throw_input.h"
+#include "arm_muscles.h"
 #include "cli.h"
 #include "skeleton_table.h"
+#include "twin_throw.h"
 #include "synergy_set.h"
 
 #include <math.h>
@@ -22,15 +24,16 @@ static int bad(const char *msg)
     return MSYN_EXIT_BAD_INPUT;
 }
 
-int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *def)
+int msyn_throw_input_load(msyn_throw_input *in, msyn_skel_throw_def *def)
 {
     char err[512];
+    double dt = def->dt;
     msyn_synergy_set set = {0};
     if (msyn_synergy_set_read(&set, in->synergies, in->coeffs, err, sizeof err))
         return bad(err);
-    static const char *const model[MSYN_ST_MUSCLES] = {"m1", "m2", "m3", "m4", "m5", "m6"};
-    int row[MSYN_ST_MUSCLES], N = set.n_synergies, rc = 0;
-    if (msyn_name_map((const char *const *)set.muscles, set.n_muscles, model, MSYN_ST_MUSCLES, row,
+    static const char *const model[MSYN_ARM_MUSCLES] = {"m1", "m2", "m3", "m4", "m5", "m6"};
+    int row[MSYN_ARM_MUSCLES], N = set.n_synergies, rc = 0;
+    if (msyn_name_map((const char *const *)set.muscles, set.n_muscles, model, MSYN_ARM_MUSCLES, row,
                       err, sizeof err)) {
         char msg[600];
         snprintf(msg, sizeof msg, "%s: %s (the rows must be the model's m1..m6)", in->synergies, err);
@@ -50,8 +53,8 @@ int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *
     } else if (msyn_param_set_read(in->params, &in->ps, err, sizeof err)) {
         rc = bad(err);
     } else {
-        int ok = in->ps.n_muscles == MSYN_ST_MUSCLES;
-        for (int i = 0; ok && i < MSYN_ST_MUSCLES; i++)
+        int ok = in->ps.n_muscles == MSYN_ARM_MUSCLES;
+        for (int i = 0; ok && i < MSYN_ARM_MUSCLES; i++)
             ok = strcmp(in->ps.names[i], model[i]) == 0;
         if (!ok) {
             snprintf(err, sizeof err, "%s: the arm has six muscles m1..m6, in that order", in->params);
@@ -60,12 +63,12 @@ int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *
     }
     if (!rc) {
         in->n_syn = N;
-        in->W = malloc(sizeof(double) * MSYN_ST_MUSCLES * (size_t)N);
+        in->W = malloc(sizeof(double) * MSYN_ARM_MUSCLES * (size_t)N);
         in->C = malloc(sizeof(double) * (size_t)in->rec.n * (size_t)N);
         if (!in->W || !in->C)
             rc = bad("out of memory");
     }
-    for (int i = 0; !rc && i < MSYN_ST_MUSCLES; i++)
+    for (int i = 0; !rc && i < MSYN_ARM_MUSCLES; i++)
         for (int j = 0; j < N; j++)
             in->W[i * N + j] = set.W[row[i] * N + j];
     for (int k = 0; !rc && k < in->rec.n; k++)
@@ -84,9 +87,17 @@ int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *
         msyn_skeleton_destroy(sk);
         return rc;
     }
-    *def = (msyn_skel_throw_def){.skeleton = sk, .params = &in->ps, .W = in->W, .n_synergies = N,
-                                 .C = in->C, .target_time = in->rec.t, .target = in->rec.q,
-                                 .n_target = in->rec.n, .kinematics = &in->kin.q,
-                                 .kinematics_rate = &in->kin.qd, .dt = dt};
+    *def = msyn_character_skel_throw_def();
+    def->skeleton = sk;
+    def->params = &in->ps;
+    def->W = in->W;
+    def->n_synergies = N;
+    def->C = in->C;
+    def->target_time = in->rec.t;
+    def->target = in->rec.q;
+    def->n_target = in->rec.n;
+    def->kinematics = &in->kin.q;
+    def->kinematics_rate = &in->kin.qd;
+    def->dt = dt;
     return 0;
 }

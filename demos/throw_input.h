@@ -8,7 +8,7 @@
 #include "flexion_csv.h"
 #include "kinematics_input.h"
 #include "param_file.h"
-#include "skel_throw.h"
+#include "twin_throw.h"
 
 /// Paths in, loaded arrays out (owned: msyn_throw_input_free).
 typedef struct msyn_throw_input {
@@ -20,10 +20,11 @@ typedef struct msyn_throw_input {
     int n_syn;
 } msyn_throw_input;
 
-/// Load and check everything and fill def (its skeleton created here, the
-/// arrays borrowed from in). Returns an exit status; messages go to stderr as
+/// Load and check everything and fill def, the default character's
+/// (msyn_character_skel_throw_def) with def->dt kept (its skeleton created
+/// here, the arrays borrowed from in). Returns an exit status; messages go to stderr as
 /// "msyn throw: FILE:LINE: ...".
-int msyn_throw_input_load(msyn_throw_input *in, double dt, msyn_skel_throw_def *def);
+int msyn_throw_input_load(msyn_throw_input *in, msyn_skel_throw_def *def);
 void msyn_throw_input_free(msyn_throw_input *in);
 
 #endif

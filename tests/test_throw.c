@@ -20,7 +20,7 @@
 
 #include "param_file.h"
 #include "test_cli.h"
-#include "skel_throw.h"
+#include "twin_throw.h"
 #include "throw_frames.h"
 
 static int exists(const char *name)

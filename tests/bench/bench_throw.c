@@ -1,7 +1,7 @@
 // Throw synthesis: adapting the twin's C(t) (W fixed) and the release time so
 // the ball lands 4 m ahead, one whole fit per sample (median of 5 after a warm-up).
 #include "bench.h"
-#include "skel_throw.h"
+#include "twin_throw.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,7 +12,7 @@ static double one_fit(void *arg)
     static msyn_skel_throw_result r;
     char err[256];
     double t0 = bench_now();
-    if (msyn_skel_throw_fit(s, 4.0, &r, err, sizeof err)) {
+    if (msyn_skel_throw_fit(s, 4.0, NULL, &r, err, sizeof err)) {
         fprintf(stderr, "bench_throw: %s\n", err);
         return -1;
     }

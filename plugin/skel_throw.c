@@ -1,7 +1,5 @@
 #include "skel_throw.h"
-#include "arm_muscles.h"
 #include "kinematic_drive.h"
-#include "skeleton_table.h"
 
 #include <math.h>
 #include <nlopt.h>
@@ -36,7 +34,9 @@ void msyn_skel_throw_free(msyn_skel_throw *s)
     msyn_model_destroy(s->model);
     if (s->sk)
         msyn_skeleton_destroy(s->sk);
-    msyn_twin_free(&s->tw);
+    free((void *)s->kin.time), free((void *)s->kin.value);
+    free((void *)s->kin_rate.time), free((void *)s->kin_rate.value);
+    free(s->W);
     free(s->target_time);
     free(s->target);
     free(s->C0);
@@ -47,7 +47,7 @@ void msyn_skel_throw_free(msyn_skel_throw *s)
 // The ball's position in flight (released, not landed) every call.
 static void add_path(msyn_skel_throw_result *r, const msyn_ball *b, double t)
 {
-    if (!b->report.release_count || b->report.landed || r->n_path >= 400)
+    if (!b->report.release_count || b->report.landed || r->n_path >= MSYN_ST_PATH_MAX)
         return;
     const dReal *p = dBodyGetPosition(b->body);
     double *row = r->path + 4 * r->n_path++;
@@ -56,7 +56,7 @@ static void add_path(msyn_skel_throw_result *r, const msyn_ball *b, double t)
 
 msyn_skel_throw_change msyn_skel_throw_recorded(void)
 {
-    msyn_skel_throw_change c = {.bursts = 0};
+    msyn_skel_throw_change c = {.bursts = 0, .burst_ramp = 0.01};
     for (int j = 0; j < MSYN_ST_NMAX; j++)
         c.gain[j] = 1.0;
     return c;
@@ -76,10 +76,10 @@ static double recorded_at(const msyn_skel_throw *s, int j, double t)
     return (1.0 - w) * s->C0[k * N + j] + w * s->C0[(k + 1) * N + j];
 }
 
-// A full-drive box from a to b (s) with 10 ms ramps: 0.5 at a and b.
-static double box(double t, double a, double b)
+// A full-drive box from a to b (s) with ramps of ramp s: 0.5 at a and b.
+static double box(double t, double a, double b, double ramp)
 {
-    return fmin(fmax((t - a) / 0.01 + 0.5, 0.0), 1.0) * fmin(fmax((b - t) / 0.01 + 0.5, 0.0), 1.0);
+    return fmin(fmax((t - a) / ramp + 0.5, 0.0), 1.0) * fmin(fmax((b - t) / ramp + 0.5, 0.0), 1.0);
 }
 
 // Coefficient j at time t of C(t) changed by c.
@@ -90,7 +90,8 @@ static double changed_at(const msyn_skel_throw *s, const msyn_skel_throw_change 
     double v = 0.0;
     for (int b = 0; b < MSYN_ST_BURSTS; b++)
         if (c->burst_len[j][b] > 0)
-            v = fmax(v, box(t, c->burst_on[j][b], c->burst_on[j][b] + c->burst_len[j][b]));
+            v = fmax(v, box(t, c->burst_on[j][b], c->burst_on[j][b] + c->burst_len[j][b],
+                            c->burst_ramp));
     return v;
 }
 
@@ -159,160 +160,158 @@ static int rollout(msyn_skel_throw *s, const msyn_skel_throw_change *c, const ms
     return rc;
 }
 
-int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err, size_t n)
+msyn_skel_throw_def msyn_default_skel_throw_def(void)
 {
-    memset(s, 0, sizeof *s);
-    s->sk = def->skeleton;
+    msyn_skel_throw_def d = {.dt = 0.002, .flight = 3.0};
+    d.ball = msyn_default_ball_def();
+    d.ball.grip_offset[2] = -0.08;
+    return d;
+}
+
+// A copy of a signal into *out (owned); 0 or MSYN_ENOMEM. NULL or empty: none.
+static int copy_signal(msyn_signal *out, const msyn_signal *in)
+{
+    memset(out, 0, sizeof *out);
+    if (!in || in->n_samples < 1)
+        return 0;
+    size_t nt = (size_t)in->n_samples, nv = nt * (size_t)in->n_channels;
+    double *t = malloc(sizeof(double) * nt), *v = malloc(sizeof(double) * (nv ? nv : 1));
+    if (!t || !v) {
+        free(t), free(v);
+        return MSYN_ENOMEM;
+    }
+    memcpy(t, in->time, sizeof(double) * nt);
+    memcpy(v, in->value, sizeof(double) * nv);
+    *out = *in;
+    out->time = t;
+    out->value = v;
+    return 0;
+}
+
+// The definition checked and its arrays copied into s.
+static int copy_def(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err, size_t n)
+{
     int nt = def->n_target, N = def->n_synergies;
-    if (!s->sk || !def->params || !def->W || !def->C || !def->target_time || !def->target) {
-        msyn_skel_throw_free(s);
+    if (!s->sk || !def->params || !def->W || !def->C || !def->target_time || !def->target ||
+        !def->flexion_dofs || !def->dof_names || !def->hand)
         return msyn_fail(err, n, MSYN_EINVAL, "throw: incomplete definition");
-    }
-    if (N < 1 || N > MSYN_ST_NMAX || nt < 3 || def->params->n_muscles != MSYN_ST_MUSCLES) {
-        msyn_skel_throw_free(s);
+    int M = s->n_muscles = def->params->n_muscles;
+    if (N < 1 || N > MSYN_ST_NMAX || nt < 3 || M < 1)
         return msyn_fail(err, n, MSYN_EINVAL, "throw: %d synergies (1..%d), %d samples (>= 3), "
-                         "%d muscles (%d)", N, MSYN_ST_NMAX, nt, def->params->n_muscles,
-                         MSYN_ST_MUSCLES);
-    }
-    s->hand = msyn_skeleton_find_body(s->sk, "r_hand");
+                         "%d muscles (>= 1)", N, MSYN_ST_NMAX, nt, M);
+    if (!(def->dt > 0) || !(def->flight >= 0))
+        return msyn_fail(err, n, MSYN_EINVAL, "throw: dt %g s must be > 0, flight %g s >= 0",
+                         def->dt, def->flight);
+    s->hand = msyn_skeleton_find_body(s->sk, def->hand);
+    if (s->hand < 0)
+        return msyn_fail(err, n, MSYN_EINVAL, "throw: the skeleton has no body %s", def->hand);
     s->n_target = nt;
     s->n_syn = N;
     s->target_time = malloc(sizeof(double) * (size_t)nt);
     s->target = malloc(sizeof(double) * 3 * (size_t)nt);
     s->C0 = malloc(sizeof(double) * (size_t)nt * N);
     s->C = malloc(sizeof(double) * (size_t)nt * N);
-    if (s->hand < 0) {
-        msyn_skel_throw_free(s);
-        return msyn_fail(err, n, MSYN_EINVAL, "throw: the skeleton has no body r_hand");
-    }
-    if (!s->target_time || !s->target || !s->C0 || !s->C) {
-        msyn_skel_throw_free(s);
+    s->W = malloc(sizeof(double) * (size_t)M * N);
+    if (!s->target_time || !s->target || !s->C0 || !s->C || !s->W ||
+        copy_signal(&s->kin, def->kinematics) || copy_signal(&s->kin_rate, def->kinematics_rate))
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
-    }
     memcpy(s->target_time, def->target_time, sizeof(double) * (size_t)nt);
     memcpy(s->target, def->target, sizeof(double) * 3 * (size_t)nt);
     memcpy(s->C0, def->C, sizeof(double) * (size_t)nt * N);
-    memcpy(s->W, def->W, sizeof(double) * MSYN_ST_MUSCLES * N);
+    memcpy(s->W, def->W, sizeof(double) * (size_t)M * N);
+    s->after = def->flight;
+    return 0;
+}
+
+// The muscle model on the flexion hinges and the throw's simulation.
+static int make_model(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err, size_t n)
+{
     dJointID flex[3];
     int fd[3];
     for (int j = 0; j < 3; j++) {
-        flex[j] = msyn_skeleton_hinge(s->sk, msyn_skeleton_flexion_dofs[j]);
-        fd[j] = msyn_skeleton_find_dof(s->sk, msyn_skeleton_flexion_dofs[j]);
+        flex[j] = msyn_skeleton_hinge(s->sk, def->flexion_dofs[j]);
+        fd[j] = msyn_skeleton_find_dof(s->sk, def->flexion_dofs[j]);
+        if (!flex[j] || fd[j] < 0)
+            return msyn_fail(err, n, MSYN_EINVAL, "throw: the skeleton has no hinge DOF %s",
+                             def->flexion_dofs[j]);
     }
     msyn_param_set_copy(&s->ps, def->params);
-    int rc = msyn_param_set_bind(&s->ps, msyn_arm_dof_names, flex, 3, err, n);
+    int rc = msyn_param_set_bind(&s->ps, def->dof_names, flex, 3, err, n);
     if (!rc) {
         msyn_model_def md = msyn_param_set_model_def(&s->ps);
         md.synergies = s->W;
-        md.n_synergies = N;
+        md.n_synergies = s->n_syn;
         s->model = msyn_model_create(&md, err, n);
         s->st = s->model ? msyn_state_create(s->model) : NULL;
         if (!s->st)
             rc = MSYN_EINVAL;
     }
     if (!rc) {
-        msyn_throw_def td = {.skeleton = s->sk, .kinematics = def->kinematics,
-                             .kinematics_rate = def->kinematics_rate, .target_time = s->target_time,
-                             .target = s->target, .n_target = nt, .dt = def->dt};
+        msyn_throw_def td = {.skeleton = s->sk, .kinematics = def->kinematics ? &s->kin : NULL,
+                             .kinematics_rate = def->kinematics_rate ? &s->kin_rate : NULL,
+                             .target_time = s->target_time, .target = s->target,
+                             .n_target = s->n_target, .dt = def->dt};
         memcpy(td.flexion_dof, fd, sizeof fd);
         rc = msyn_throw_sim_init(&s->sim, &td, s->model, err, n);
     }
-    if (rc) {
-        msyn_skel_throw_free(s);
-        return rc;
-    }
-    s->after = 3.0;
+    return rc;
+}
+
+// The throw direction and origin (see msyn_skel_throw_init), nom as scratch.
+static int find_direction(msyn_skel_throw *s, msyn_ball_def bd, msyn_skel_throw_result *nom,
+                          char *err, size_t n)
+{
     // the throw direction: the ball's horizontal velocity at its fastest, never released
-    msyn_ball_def bd = msyn_default_ball_def();
-    bd.grip_offset[2] = -0.08;
     bd.release_time = 1e9;
     double dir[2] = {1, 0};
     double origin[3];
     msyn_throw_sim_reset(&s->sim, s->model, s->st, s->C0, MSYN_INPUT_EXCITATION);
     msyn_skeleton_joint_centre(s->sk, 0, origin);
     double t_peak = 0;
-    rc = rollout(s, NULL, &bd, NULL, dir, &t_peak);
-    if (rc) {
-        msyn_skel_throw_free(s);
+    int rc = rollout(s, NULL, &bd, NULL, dir, &t_peak);
+    if (rc)
         return msyn_fail(err, n, rc, "throw: the recorded throw diverged");
-    }
     bd.release_time = t_peak;
     bd.direction[0] = dir[0];
     bd.direction[1] = dir[1];
     bd.origin[0] = origin[0];
     bd.origin[1] = origin[1];
     // "ahead" is then the way the recorded throw's ball goes: origin to its landing point
-    static msyn_skel_throw_result nom;
-    rc = rollout(s, NULL, &bd, &nom, NULL, NULL);
-    double dx = nom.report.landing_point[0] - origin[0], dy = nom.report.landing_point[1] - origin[1];
-    if (rc || !nom.report.landed || !(hypot(dx, dy) > 0.1)) {
-        msyn_skel_throw_free(s);
+    rc = rollout(s, NULL, &bd, nom, NULL, NULL);
+    double dx = nom->report.landing_point[0] - origin[0], dy = nom->report.landing_point[1] - origin[1];
+    if (rc || !nom->report.landed || !(hypot(dx, dy) > 0.1))
         return msyn_fail(err, n, MSYN_EDIVERGED, "throw: the recorded throw does not land ahead");
-    }
     bd.direction[0] = dx / hypot(dx, dy);
     bd.direction[1] = dy / hypot(dx, dy);
     bd.release_time = -1;
     s->ball_def = bd;
     // the recorded throw's own release (peak hand speed along that direction):
     // where the fit's release time starts and what moving it is measured from
-    rc = rollout(s, NULL, &bd, &nom, NULL, NULL);
-    if (rc || !nom.report.release_count) {
-        msyn_skel_throw_free(s);
+    rc = rollout(s, NULL, &bd, nom, NULL, NULL);
+    if (rc || !nom->report.release_count)
         return msyn_fail(err, n, MSYN_EDIVERGED, "throw: the recorded throw releases nothing");
-    }
-    s->release0 = nom.report.release_time_s;
+    s->release0 = nom->report.release_time_s;
     return 0;
 }
 
-int msyn_skel_throw_init_twin(msyn_skel_throw *s, char *err, size_t n)
+int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err, size_t n)
 {
     memset(s, 0, sizeof *s);
-    msyn_twin_def td = msyn_default_twin_def();
-    msyn_twin tw;
-    int rc = msyn_twin_make(&td, &tw, err, n);
-    if (rc) {
-        msyn_twin_free(&tw);
-        return rc;
-    }
-    int nt = tw.n_target, N = MSYN_TWIN_SYNERGIES;
-    double *time = malloc(sizeof(double) * (size_t)nt), *C = malloc(sizeof(double) * (size_t)nt * N);
-    double W[MSYN_ST_MUSCLES * MSYN_TWIN_SYNERGIES];
-    msyn_signal kin = {.n_samples = nt, .n_channels = tw.n_dof, .time = time, .value = tw.kinematics};
-    msyn_skel_throw_def def = {.skeleton = msyn_skeleton_create_default(1.86, 72.0, 0, err, n),
-                               .params = &tw.truth, .W = W, .n_synergies = N, .C = C,
-                               .target_time = time, .target = tw.target_clean, .n_target = nt,
-                               .kinematics = &kin, .dt = MSYN_ST_DT};
-    if (!time || !C || !def.skeleton) {
-        rc = def.skeleton ? msyn_fail(err, n, MSYN_ENOMEM, "out of memory") : MSYN_EINVAL;
-        if (def.skeleton)
-            msyn_skeleton_destroy(def.skeleton);
-    } else {
-        for (int k = 0; k < nt; k++) {
-            time[k] = k / td.target_rate;
-            for (int j = 0; j < N; j++)
-                C[k * N + j] = msyn_twin_coeff(&tw, j, (double)k / (nt - 1));
-        }
-        // W of the six model muscles: the rows of their recorded channels
-        for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
-            int row = 0;
-            while (strcmp(msyn_twin_muscles[row], msyn_twin_model_channels[i]) != 0)
-                row++;
-            for (int j = 0; j < N; j++)
-                W[i * N + j] = tw.W[row * N + j];
-        }
-        rc = msyn_skel_throw_init(s, &def, err, n); // the skeleton is the throw's, even on failure
-    }
-    if (!rc) { // the twin and the kinematics (on the throw's own copy of the times) stay
-        s->tw = tw;
-        s->kin = kin;
-        s->kin.time = s->target_time;
-        s->sim.def.kinematics = &s->kin;
-    } else {
-        msyn_twin_free(&tw);
-    }
-    free(time), free(C);
+    s->sk = def->skeleton;
+    int rc = copy_def(s, def, err, n);
+    if (!rc)
+        rc = make_model(s, def, err, n);
+    msyn_skel_throw_result *nom = rc ? NULL : malloc(sizeof *nom);
+    if (!rc && !nom)
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    if (!rc)
+        rc = find_direction(s, def->ball, nom, err, n);
+    free(nom);
+    if (rc)
+        msyn_skel_throw_free(s);
     return rc;
 }
+
 
 // RMS of the last rollout's C(t) - recorded C(t).
 static double change_rms(const msyn_skel_throw *s)
@@ -344,8 +343,51 @@ double msyn_skel_throw_coeff(const msyn_skel_throw *s, const msyn_skel_throw_res
     return changed_at(s, &r->change, j, s->target_time[k]);
 }
 
+msyn_skel_throw_options msyn_default_skel_throw_options(void)
+{
+    msyn_skel_throw_options o = {
+        .landing_scale2 = 0.01, .w_effort = 0.01, .hit_radius = 0.1, .release_window = 0.3,
+        .w_scaled_change = 0.002, .shift_scale = 0.05, .release_scale = 0.01, .gain_max = 3.0,
+        .shift_max = 0.15, .gain_step = 0.2, .shift_step = 0.03, .release_step = 0.05,
+        .grid_gains = 6, .grid_gain0 = 0.75, .grid_gain_step = 0.3, .grid_releases = 5,
+        .grid_release_step = 0.02, .scaled_xtol_rel = 1e-4, .scaled_stop_cost = 0.05,
+        .scaled_evals = 150, .scaled_rounds = 3, .burst_w_change = 0.01, .burst_ramp = 0.01,
+        .burst_len_max = 0.8, .burst_len0 = 0.1, .burst_on0 = 0.4, .burst_on_step = 0.05,
+        .burst_seed = 1, .burst_population = 400, .burst_stop_cost = 0.25, .burst_evals = 8000};
+    return o;
+}
+
+// Options a fit can use; 0 or MSYN_EINVAL with a message naming the field.
+static int check_options(const msyn_skel_throw_options *o, char *err, size_t n)
+{
+    const struct { const char *name; double v; } positive[] = {
+        {"landing_scale2", o->landing_scale2}, {"hit_radius", o->hit_radius},
+        {"shift_scale", o->shift_scale}, {"release_scale", o->release_scale},
+        {"gain_max", o->gain_max}, {"gain_step", o->gain_step}, {"shift_step", o->shift_step},
+        {"release_step", o->release_step}, {"burst_ramp", o->burst_ramp},
+        {"burst_len_max", o->burst_len_max}, {"scaled_evals", o->scaled_evals},
+        {"scaled_rounds", o->scaled_rounds}, {"grid_gains", o->grid_gains},
+        {"burst_population", o->burst_population}, {"burst_evals", o->burst_evals}};
+    for (size_t i = 0; i < sizeof positive / sizeof *positive; i++)
+        if (!(positive[i].v > 0) || !isfinite(positive[i].v))
+            return msyn_fail(err, n, MSYN_EINVAL, "throw options: %s %g must be > 0",
+                             positive[i].name, positive[i].v);
+    const struct { const char *name; double v; } non_negative[] = {
+        {"w_effort", o->w_effort}, {"release_window", o->release_window},
+        {"w_scaled_change", o->w_scaled_change}, {"shift_max", o->shift_max},
+        {"grid_releases", o->grid_releases}, {"burst_w_change", o->burst_w_change},
+        {"burst_len0", o->burst_len0}, {"burst_on0", o->burst_on0}};
+    for (size_t i = 0; i < sizeof non_negative / sizeof *non_negative; i++)
+        if (!(non_negative[i].v >= 0) || !isfinite(non_negative[i].v))
+            return msyn_fail(err, n, MSYN_EINVAL, "throw options: %s %g must be >= 0",
+                             non_negative[i].name, non_negative[i].v);
+    return 0;
+}
+
+// One fit's state (on the heap: it holds two results).
 typedef struct fit_ctx {
     msyn_skel_throw *s;
+    const msyn_skel_throw_options *o;
     double D;
     msyn_skel_throw_result trial, best;
     // stage 2's best predicted throw: its C(t), release time and cost
@@ -378,27 +420,24 @@ static double landing_ahead(const fit_ctx *f, const msyn_skel_throw_result *r)
 // Mean squared excitation W C of the last rollout.
 static double effort(const msyn_skel_throw *s)
 {
-    int N = s->n_syn;
+    int N = s->n_syn, M = s->n_muscles;
     double e = 0;
     for (int k = 0; k < s->n_target; k++)
-        for (int i = 0; i < MSYN_ST_MUSCLES; i++) {
+        for (int i = 0; i < M; i++) {
             double u = 0;
             for (int j = 0; j < N; j++)
                 u += s->W[i * N + j] * s->C[k * N + j];
             e += u * u;
         }
-    return e / (s->n_target * MSYN_ST_MUSCLES);
+    return e / (s->n_target * M);
 }
 
-// The bursts' weight on C(t)'s mean squared change from the recorded C(t).
-static const double burst_w_change = 0.01;
-
-// A fit's cost of the last rollout landing e from the target centre: e^2 / (10 cm)^2
-// + penalty + w_change mean (C - recorded C)^2 + effort / 100.
-static double fit_cost(const msyn_skel_throw *s, double e, double penalty, double w_change)
+// A fit's cost of the last rollout landing e from the target centre:
+// e^2 / landing_scale2 + penalty + w_change mean (C - recorded C)^2 + w_effort effort.
+static double fit_cost(const fit_ctx *f, double e, double penalty, double w_change)
 {
-    double d = change_rms(s);
-    return e * e / 0.01 + penalty + w_change * d * d + 0.01 * effort(s);
+    double d = change_rms(f->s);
+    return e * e / f->o->landing_scale2 + penalty + w_change * d * d + f->o->w_effort * effort(f->s);
 }
 
 // Throw the change c released at t_release: 1 if it diverged or never landed,
@@ -408,26 +447,27 @@ static int trial(fit_ctx *f, const msyn_skel_throw_change *c, double t_release, 
 {
     if (msyn_skel_throw_eval(f->s, c, t_release, f->D, &f->trial) || !f->trial.report.landed)
         return 1;
-    f->trial.cost = fit_cost(f->s, landing_error(f, &f->trial), penalty, w_change);
+    f->trial.cost = fit_cost(f, landing_error(f, &f->trial), penalty, w_change);
     if (f->trial.cost < f->best.cost)
         f->best = f->trial;
     return 0;
 }
 
 // Stage 1, x = gains (N), release time, shifts (N): change as a gain of 2 or a
-// shift of 50 ms cost alike, moving the release as 10 ms.
+// shift of shift_scale cost alike, moving the release as release_scale.
 static double scaled_cost(unsigned nx, const double *x, double *grad, void *data)
 {
     (void)grad, (void)nx;
     fit_ctx *f = data;
+    const msyn_skel_throw_options *o = f->o;
     int N = f->s->n_syn;
     msyn_skel_throw_change c = msyn_skel_throw_recorded();
-    double change = pow((x[N] - f->s->release0) / 0.01, 2);
+    double change = pow((x[N] - f->s->release0) / o->release_scale, 2);
     for (int j = 0; j < N; j++) {
         c.gain[j] = x[j], c.shift[j] = x[N + 1 + j];
-        change += (x[j] - 1) * (x[j] - 1) + pow(x[N + 1 + j] / 0.05, 2);
+        change += (x[j] - 1) * (x[j] - 1) + pow(x[N + 1 + j] / o->shift_scale, 2);
     }
-    return trial(f, &c, x[N], 0.002 * change, 0.0) ? 1e6 : f->trial.cost;
+    return trial(f, &c, x[N], o->w_scaled_change * change, 0.0) ? 1e6 : f->trial.cost;
 }
 
 // Distance from the target centre at which a ball let go at p with velocity v
@@ -451,8 +491,8 @@ static double predicted_error(const fit_ctx *f, const double *p, const double *v
 // Stage 2, x = per synergy and burst (onset, length). One rollout that never
 // lets the ball go, its state after every step kept; each step's release is
 // predicted as free flight and the best one taken (the release time is solved
-// for, not searched). Cost as a trial's: the predicted error^2 / (10 cm)^2 +
-// C(t)'s mean squared change / 100 + effort / 100.
+// for, not searched). Cost as a trial's, with the predicted error and
+// burst_w_change.
 static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
 {
     (void)grad, (void)nx;
@@ -461,6 +501,7 @@ static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
     int N = s->n_syn;
     msyn_skel_throw_change c = msyn_skel_throw_recorded();
     c.bursts = 1;
+    c.burst_ramp = f->o->burst_ramp;
     for (int j = 0; j < N; j++)
         for (int b = 0; b < MSYN_ST_BURSTS; b++) {
             c.burst_on[j][b] = x[2 * (j * MSYN_ST_BURSTS + b)];
@@ -482,137 +523,167 @@ static double burst_cost(unsigned nx, const double *x, double *grad, void *data)
     }
     if (!isfinite(best))
         return 1e6;
-    double cost = fit_cost(s, best, 0.0, burst_w_change);
+    double cost = fit_cost(f, best, 0.0, f->o->burst_w_change);
     if (cost < f->pred_cost)
         f->pred_cost = cost, f->pred_change = c, f->pred_release = t_best - 0.5 * s->sim.def.dt;
     return cost;
 }
 
-// Stage 1: BOBYQA over gains, shifts and the release time from the best of a
-// coarse grid (one gain on every synergy x release time), restarted from the
-// best so far while the error is above ~2 cm.
-static int fit_scaled(fit_ctx *f)
+// Stage 1's start: the best of a coarse grid (one gain on every synergy x
+// release time) into x[0] (gain) and x[N] (release).
+static void scaled_grid(fit_ctx *f, double *x)
 {
     msyn_skel_throw *s = f->s;
+    const msyn_skel_throw_options *o = f->o;
     int N = s->n_syn, nx = 2 * N + 1;
-    double x[2 * MSYN_ST_NMAX + 1], step[2 * MSYN_ST_NMAX + 1], lo[2 * MSYN_ST_NMAX + 1],
-        hi[2 * MSYN_ST_NMAX + 1];
-    for (int j = 0; j < N; j++) {
-        x[j] = 1.0, lo[j] = 0.0, hi[j] = 3.0, step[j] = 0.2;
-        x[N + 1 + j] = 0.0, lo[N + 1 + j] = -0.15, hi[N + 1 + j] = 0.15, step[N + 1 + j] = 0.03;
-    }
-    step[N] = 0.05;
     double best = INFINITY, g0 = 1, t0 = s->release0;
-    for (int a = 0; a < 6; a++)
-        for (int b = -5; b <= 5; b++) {
+    for (int a = 0; a < o->grid_gains; a++)
+        for (int b = -o->grid_releases; b <= o->grid_releases; b++) {
             double xg[2 * MSYN_ST_NMAX + 1] = {0};
             for (int j = 0; j < N; j++)
-                xg[j] = 0.75 + 0.3 * a;
-            xg[N] = s->release0 + 0.02 * b;
+                xg[j] = o->grid_gain0 + o->grid_gain_step * a;
+            xg[N] = s->release0 + o->grid_release_step * b;
             double c = scaled_cost((unsigned)nx, xg, NULL, f);
             if (c < best)
                 best = c, g0 = xg[0], t0 = xg[N];
         }
-    for (int j = 0; j < N; j++)
-        x[j] = g0;
+    x[0] = g0;
     x[N] = t0;
-    lo[N] = fmax(0.0, s->release0 - 0.3);
-    hi[N] = fmin(s->target_time[s->n_target - 1], s->release0 + 0.3);
+}
+
+// Stage 1: BOBYQA over gains, shifts and the release time from the best of
+// the grid, restarted from the best so far while above scaled_stop_cost.
+static int fit_scaled(fit_ctx *f)
+{
+    msyn_skel_throw *s = f->s;
+    const msyn_skel_throw_options *o = f->o;
+    int N = s->n_syn, nx = 2 * N + 1;
+    double x[2 * MSYN_ST_NMAX + 1], step[2 * MSYN_ST_NMAX + 1], lo[2 * MSYN_ST_NMAX + 1],
+        hi[2 * MSYN_ST_NMAX + 1];
+    for (int j = 0; j < N; j++) {
+        x[j] = 1.0, lo[j] = 0.0, hi[j] = o->gain_max, step[j] = o->gain_step;
+        x[N + 1 + j] = 0.0, lo[N + 1 + j] = -o->shift_max, hi[N + 1 + j] = o->shift_max,
+                    step[N + 1 + j] = o->shift_step;
+    }
+    step[N] = o->release_step;
+    scaled_grid(f, x);
+    for (int j = 1; j < N; j++)
+        x[j] = x[0];
+    lo[N] = fmax(0.0, s->release0 - o->release_window);
+    hi[N] = fmin(s->target_time[s->n_target - 1], s->release0 + o->release_window);
     if (x[N] < lo[N] || x[N] > hi[N])
         x[N] = 0.5 * (lo[N] + hi[N]);
-    nlopt_opt o = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
-    if (!o)
+    nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
+    if (!opt)
         return MSYN_ENOMEM;
-    nlopt_set_lower_bounds(o, lo);
-    nlopt_set_upper_bounds(o, hi);
-    nlopt_set_min_objective(o, scaled_cost, f);
-    nlopt_set_xtol_rel(o, 1e-4);
-    nlopt_set_initial_step(o, step);
-    nlopt_set_stopval(o, 0.05); // within about 2 cm: enough
-    nlopt_set_maxeval(o, 150);
+    nlopt_set_lower_bounds(opt, lo);
+    nlopt_set_upper_bounds(opt, hi);
+    nlopt_set_min_objective(opt, scaled_cost, f);
+    nlopt_set_xtol_rel(opt, o->scaled_xtol_rel);
+    nlopt_set_initial_step(opt, step);
+    nlopt_set_stopval(opt, o->scaled_stop_cost);
+    nlopt_set_maxeval(opt, o->scaled_evals);
     double fx;
-    for (int round = 0; round < 3; round++) {
-        nlopt_optimize(o, x, &fx);
-        if (f->best.cost < 0.05)
+    for (int round = 0; round < o->scaled_rounds; round++) {
+        nlopt_optimize(opt, x, &fx);
+        if (f->best.cost < o->scaled_stop_cost)
             break;
         memcpy(x, f->best.change.gain, sizeof(double) * (size_t)N);
         memcpy(x + N + 1, f->best.change.shift, sizeof(double) * (size_t)N);
         x[N] = fmin(hi[N], fmax(lo[N], f->best.report.release_time_s));
     }
-    nlopt_destroy(o);
+    nlopt_destroy(opt);
     return 0;
 }
 
 // Stage 2: C(t) made anew of bursts, CRS2 (global, seeded: the same search
-// every run) over their onsets in the throw and lengths up to 0.8 s, each
-// rollout's release time solved (burst_cost), until the predicted landing is
-// within ~5 cm or the budget is spent; then the best predicted throw is
-// simulated (if it does not land, stage 1's throw stands).
+// every run) over their onsets in the throw and lengths up to burst_len_max,
+// each rollout's release time solved (burst_cost), until the predicted cost is
+// below burst_stop_cost or the budget is spent; then the best predicted throw
+// is simulated (if it does not land, stage 1's throw stands).
 static int fit_bursts(fit_ctx *f)
 {
     msyn_skel_throw *s = f->s;
+    const msyn_skel_throw_options *o = f->o;
     int N = s->n_syn, nx = 2 * N * MSYN_ST_BURSTS;
     double T = s->target_time[s->n_target - 1];
     double x[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS], lo[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS],
         hi[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS];
-    for (int i = 0; i < nx; i += 2) {
-        x[i] = fmin(T, 0.4 + 0.05 * i), lo[i] = 0.0, hi[i] = T; // onsets spread over the throw
-        x[i + 1] = 0.1, lo[i + 1] = 0.0, hi[i + 1] = 0.8;
+    for (int i = 0; i < nx; i += 2) { // onsets spread over the throw
+        x[i] = fmin(T, o->burst_on0 + o->burst_on_step * i), lo[i] = 0.0, hi[i] = T;
+        x[i + 1] = fmin(o->burst_len0, o->burst_len_max), lo[i + 1] = 0.0, hi[i + 1] = o->burst_len_max;
     }
     s->held_cap = (s->n_target - 1) * s->sim.steps_per_sample;
     s->held = malloc(sizeof(double) * 7 * (size_t)s->held_cap);
-    nlopt_opt o = nlopt_create(NLOPT_GN_CRS2_LM, (unsigned)nx);
-    if (!o || !s->held) {
-        nlopt_destroy(o);
+    nlopt_opt opt = nlopt_create(NLOPT_GN_CRS2_LM, (unsigned)nx);
+    if (!opt || !s->held) {
+        nlopt_destroy(opt);
         free(s->held);
         s->held = NULL;
         return MSYN_ENOMEM;
     }
     f->pred_cost = INFINITY;
-    f->release_lo = fmax(0.0, s->release0 - 0.3);
-    nlopt_srand(1);
-    nlopt_set_lower_bounds(o, lo);
-    nlopt_set_upper_bounds(o, hi);
-    nlopt_set_min_objective(o, burst_cost, f);
-    nlopt_set_population(o, 400);
-    nlopt_set_stopval(o, 0.25); // predicted landing error^2 / (10 cm)^2 + penalties: ~5 cm
-    nlopt_set_maxeval(o, 8000);
+    f->release_lo = fmax(0.0, s->release0 - o->release_window);
+    nlopt_srand(o->burst_seed);
+    nlopt_set_lower_bounds(opt, lo);
+    nlopt_set_upper_bounds(opt, hi);
+    nlopt_set_min_objective(opt, burst_cost, f);
+    nlopt_set_population(opt, (unsigned)o->burst_population);
+    nlopt_set_stopval(opt, o->burst_stop_cost);
+    nlopt_set_maxeval(opt, o->burst_evals);
     double fx;
-    nlopt_optimize(o, x, &fx);
-    nlopt_destroy(o);
+    nlopt_optimize(opt, x, &fx);
+    nlopt_destroy(opt);
     free(s->held);
     s->held = NULL;
     // the best predicted throw, simulated with its release
     if (isfinite(f->pred_cost))
-        trial(f, &f->pred_change, f->pred_release, 0.0, burst_w_change);
+        trial(f, &f->pred_change, f->pred_release, 0.0, o->burst_w_change);
     return 0;
 }
 
-int msyn_skel_throw_fit(msyn_skel_throw *s, double D, msyn_skel_throw_result *r, char *err,
-                        size_t n)
+// The two stages: scaling and shifting the recorded C; bursts where that
+// lands hit_radius or more short. 0 with f->best, or a negative code with a message.
+static int fit_stages(fit_ctx *f, char *err, size_t n)
+{
+    int rc = fit_scaled(f);
+    if (!rc && isfinite(f->best.cost) && landing_error(f, &f->best) >= f->o->hit_radius &&
+        landing_ahead(f, &f->best) < f->D)
+        rc = fit_bursts(f);
+    if (rc)
+        return msyn_fail(err, n, rc, "throw: cannot create the optimizer");
+    if (!isfinite(f->best.cost))
+        return msyn_fail(err, n, MSYN_EOPTIM, "throw: no adapted throw landed");
+    return 0;
+}
+
+int msyn_skel_throw_fit(msyn_skel_throw *s, double D, const msyn_skel_throw_options *opt,
+                        msyn_skel_throw_result *r, char *err, size_t n)
 {
     if (!(D > 0) || !isfinite(D))
         return msyn_fail(err, n, MSYN_EINVAL, "target distance %g m must be > 0", D);
-    static fit_ctx f; // large; one fit at a time per process
-    memset(&f, 0, sizeof f);
-    f.s = s;
-    f.D = D;
-    f.best.cost = INFINITY;
+    msyn_skel_throw_options defaults = msyn_default_skel_throw_options();
+    if (!opt)
+        opt = &defaults;
+    int rc = check_options(opt, err, n);
+    if (rc)
+        return rc;
+    fit_ctx *f = calloc(1, sizeof *f);
+    if (!f)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    f->s = s;
+    f->o = opt;
+    f->D = D;
+    f->best.cost = INFINITY;
     int evals0 = s->evaluations;
-    // scaling and shifting the recorded C; bursts where that lands 10 cm or more short
-    int rc = fit_scaled(&f);
-    if (!rc && isfinite(f.best.cost) && landing_error(&f, &f.best) >= 0.1 &&
-        landing_ahead(&f, &f.best) < D)
-        rc = fit_bursts(&f);
-    if (rc)
-        return msyn_fail(err, n, rc, "throw: cannot create the optimizer");
-    if (!isfinite(f.best.cost))
-        return msyn_fail(err, n, MSYN_EOPTIM, "throw: no adapted throw landed");
-    // the best throw again, with the target mat and the path
-    rc = msyn_skel_throw_eval(s, &f.best.change, f.best.report.release_time_s, D, r);
-    r->cost = f.best.cost;
-    r->evaluations = s->evaluations - evals0;
-    if (rc)
-        return msyn_fail(err, n, rc, "throw: the adapted throw diverged");
-    return 0;
+    rc = fit_stages(f, err, n);
+    if (!rc) { // the best throw again, with the target mat and the path
+        rc = msyn_skel_throw_eval(s, &f->best.change, f->best.report.release_time_s, D, r);
+        r->cost = f->best.cost;
+        r->evaluations = s->evaluations - evals0;
+        if (rc)
+            rc = msyn_fail(err, n, rc, "throw: the adapted throw diverged");
+    }
+    free(f);
+    return rc;
 }
