@@ -1,6 +1,7 @@
 #include "pipeline_job.h"
 #include "arm_muscles.h"
 #include "atomic_write.h"
+#include "c_init.h"
 #include "cli.h"
 #include "csv_table.h"
 #include "json_file.h"
@@ -8,9 +9,7 @@
 #include "plot.h"
 #include "flexion_csv.h"
 #include "skeleton_table.h"
-#include "synergy_extract.h"
 #include "synergy_set.h"
-#include "throw_align.h"
 #include "twin.h"
 
 #include <json.h>
@@ -59,16 +58,11 @@ typedef struct inputs {
     msyn_skeleton *sk;
     int flex[3];
     msyn_kinematics kin;         // the other DOF at the simulation rate
-    double *W;                   // MUSCLES x N
-    double *C_init;              // n_target x N
-    int N;
-    msyn_nmf_result nmf;         // the extraction (EMG path)
+    msyn_c_init ci;              // W (MUSCLES x N), every row (W_all) and C_init (n_target x N)
     msyn_synergy_set given;      // the given synergies (W/C path)
-    char **w_names;              // W's row names for the figure
-    int w_rows;
-    double *W_all;               // every extracted row (w_rows x N)
-    int throws_found;
-    double extract_seconds, vaf;
+    char **w_names;              // W_all's row names for the figure
+    char (*name_buf)[64];        // the EMG channels' names (EMG path)
+    double extract_seconds;
     msyn_param_set params;
 } inputs;
 
@@ -76,8 +70,8 @@ static void free_inputs(inputs *in)
 {
     free(in->t), free(in->q);
     msyn_kinematics_free(&in->kin);
-    free(in->W), free(in->C_init), free(in->W_all), free(in->w_names);
-    msyn_nmf_free(&in->nmf);
+    msyn_c_init_free(&in->ci);
+    free(in->w_names), free(in->name_buf);
     msyn_synergy_set_free(&in->given);
     msyn_skeleton_destroy(in->sk);
 }
@@ -154,9 +148,36 @@ static int channel_map(const msyn_job *job, const msyn_table *t, const char *pat
     return 0;
 }
 
+// The EMG table channel-major (raw[c * n + r]), its time column dropped; NULL if out of memory.
+static double *emg_channels(const msyn_table *t)
+{
+    int m = t->n_cols - 1, n = t->n_rows;
+    double *raw = malloc(sizeof(double) * (size_t)m * (size_t)n);
+    for (int c = 0; raw && c < m; c++)
+        for (int r = 0; r < n; r++)
+            raw[(size_t)c * (size_t)n + (size_t)r] = t->data[(size_t)r * (size_t)t->n_cols + (size_t)c + 1];
+    return raw;
+}
+
+// W's row names for the figure: the EMG channels.
+static int keep_names(inputs *in, const msyn_table *t)
+{
+    int m = t->n_cols - 1;
+    in->name_buf = malloc(sizeof *in->name_buf * (size_t)m);
+    in->w_names = malloc(sizeof(char *) * (size_t)m);
+    if (!in->name_buf || !in->w_names)
+        return -1;
+    for (int c = 0; c < m; c++) {
+        snprintf(in->name_buf[c], sizeof in->name_buf[c], "%s", t->names[c + 1]);
+        in->w_names[c] = in->name_buf[c];
+    }
+    return 0;
+}
+
+// Raw EMG: the channels mapped onto the model's muscles, then W and C_init (c_init.h).
 static int load_emg(const msyn_job *job, inputs *in)
 {
-    char err[512];
+    char err[512], msg[700];
     msyn_table t;
     if (msyn_table_read(job->emg, 0, &t, err, sizeof err) ||
         msyn_table_check_time(&t, job->emg, 100, err, sizeof err)) {
@@ -169,68 +190,34 @@ static int load_emg(const msyn_job *job, inputs *in)
         snprintf(err, sizeof err, "%s:3:1 (time_s): sampled at %g Hz; raw EMG needs >= 1 kHz", job->emg, fs);
         rc = bad(job, err);
     }
-    if (rc) {
-        msyn_table_free(&t);
-        return rc;
-    }
-    int m = t.n_cols - 1, n = t.n_rows;
-    double *raw = malloc(sizeof(double) * (size_t)m * (size_t)n);
-    for (int c = 0; c < m; c++)
-        for (int r = 0; r < n; r++)
-            raw[(size_t)c * (size_t)n + (size_t)r] = t.data[(size_t)r * (size_t)t.n_cols + (size_t)c + 1];
-    msyn_extract_def xd = msyn_default_extract_def();
-    xd.n_synergies = job->n_synergies;
-    double rate;
+    double *raw = rc ? NULL : emg_channels(&t);
+    if (!rc && (!raw || keep_names(in, &t)))
+        rc = bad(job, "out of memory");
+    for (int i = 0; !rc && i < MUSCLES; i++)
+        col[i] -= 1; // table columns to channels: the time column is not one
+    msyn_c_init_options o = msyn_default_c_init_options();
+    o.extract.n_synergies = job->n_synergies;
     struct timespec ts0, ts1;
     clock_gettime(CLOCK_MONOTONIC, &ts0);
-    rc = msyn_extract_synergies(raw, m, n, fs, &xd, &in->nmf, &rate, err, sizeof err);
-    free(raw);
-    if (rc) {
-        msyn_table_free(&t);
-        return bad(job, err);
-    }
-    int N = in->N = in->nmf.k, nc = in->nmf.n;
-    in->vaf = in->nmf.vaf;
-    // the throws in C, averaged on a normalised time base, stretched to the target
-    msyn_segment_def sd = {.threshold = 0.1, .smooth = (int)lround(0.05 * rate),
-                           .min_gap = (int)lround(0.1 * rate), .min_length = (int)lround(0.3 * rate)};
-    int start[256], end[256];
-    int k = msyn_segment_throws(in->nmf.C, N, nc, &sd, start, end, 256);
-    if (k < 1) {
-        snprintf(err, sizeof err, "%s: no throw found in the synergy activity", job->emg);
-        msyn_table_free(&t);
-        return bad(job, err);
-    }
-    in->throws_found = k;
-    in->C_init = malloc(sizeof(double) * (size_t)in->n_target * (size_t)N);
-    msyn_average_segments(in->nmf.C, N, nc, start, end, k, in->n_target, in->C_init);
-    in->W = malloc(sizeof(double) * MUSCLES * (size_t)N);
-    for (int i = 0; i < MUSCLES; i++)
-        memcpy(in->W + (size_t)i * (size_t)N, in->nmf.W + (size_t)(col[i] - 1) * (size_t)N,
-               sizeof(double) * (size_t)N);
-    in->w_rows = m;
-    in->w_names = malloc(sizeof(char *) * (size_t)m);
-    in->W_all = malloc(sizeof(double) * (size_t)m * (size_t)N);
-    memcpy(in->W_all, in->nmf.W, sizeof(double) * (size_t)m * (size_t)N);
-    static char names[64][64];
-    for (int c = 0; c < m && c < 64; c++) {
-        snprintf(names[c], sizeof names[c], "%s", t.names[c + 1]);
-        in->w_names[c] = names[c];
+    if (!rc && msyn_c_init_from_emg(raw, t.n_cols - 1, t.n_rows, fs, col, MUSCLES, in->n_target, &o,
+                                    &in->ci, err, sizeof err)) {
+        snprintf(msg, sizeof msg, "%s: %s", job->emg, err);
+        rc = bad(job, msg);
     }
     clock_gettime(CLOCK_MONOTONIC, &ts1);
     in->extract_seconds = ts1.tv_sec - ts0.tv_sec + 1e-9 * (ts1.tv_nsec - ts0.tv_nsec);
+    free(raw);
     msyn_table_free(&t);
-    return 0;
+    return rc;
 }
 
 // Given W.csv and C.csv: W's rows for the model muscles, C stretched onto the target.
 static int load_synergies(const msyn_job *job, inputs *in)
 {
-    char err[512];
+    char err[512], msg[700];
     if (msyn_synergy_set_read(&in->given, job->synergies, job->coeffs, err, sizeof err))
         return bad(job, err);
     msyn_synergy_set *s = &in->given;
-    int N = in->N = s->n_synergies;
     if (s->n_samples < 2) {
         snprintf(err, sizeof err, "%s: at least two coefficient samples needed", job->coeffs);
         return bad(job, err);
@@ -238,33 +225,18 @@ static int load_synergies(const msyn_job *job, inputs *in)
     int idx[MUSCLES];
     if (msyn_name_map((const char *const *)s->muscles, s->n_muscles, model_names, MUSCLES, idx, err,
                       sizeof err)) {
-        char msg[700];
         snprintf(msg, sizeof msg, "%s: rows must name the model muscles m1..m6: %s", job->synergies, err);
         return bad(job, msg);
     }
-    in->W = malloc(sizeof(double) * MUSCLES * (size_t)N);
-    for (int i = 0; i < MUSCLES; i++)
-        memcpy(in->W + (size_t)i * (size_t)N, s->W + (size_t)idx[i] * (size_t)N, sizeof(double) * (size_t)N);
-    in->C_init = malloc(sizeof(double) * (size_t)in->n_target * (size_t)N);
-    double c0 = s->time[0], c1 = s->time[s->n_samples - 1];
-    for (int k = 0; k < in->n_target; k++) {
-        double x = c0 + (c1 - c0) * k / (in->n_target - 1);
-        int i = 0;
-        while (i + 2 < s->n_samples && s->time[i + 1] <= x)
-            i++;
-        double w = (x - s->time[i]) / (s->time[i + 1] - s->time[i]);
-        w = w < 0 ? 0 : w > 1 ? 1 : w;
-        for (int j = 0; j < N; j++)
-            in->C_init[(size_t)k * (size_t)N + (size_t)j] =
-                (1 - w) * s->C[(size_t)j * (size_t)s->n_samples + (size_t)i] +
-                w * s->C[(size_t)j * (size_t)s->n_samples + (size_t)i + 1];
+    if (msyn_c_init_from_set(s, idx, MUSCLES, in->n_target, &in->ci, err, sizeof err)) {
+        snprintf(msg, sizeof msg, "%s: %s", job->coeffs, err);
+        return bad(job, msg);
     }
-    in->w_rows = s->n_muscles;
     in->w_names = malloc(sizeof(char *) * (size_t)s->n_muscles);
+    if (!in->w_names)
+        return bad(job, "out of memory");
     for (int i = 0; i < s->n_muscles; i++)
         in->w_names[i] = s->muscles[i];
-    in->W_all = malloc(sizeof(double) * (size_t)s->n_muscles * (size_t)N);
-    memcpy(in->W_all, s->W, sizeof(double) * (size_t)s->n_muscles * (size_t)N);
     return 0;
 }
 
@@ -332,7 +304,7 @@ static json_object *truth_section(const char *path, const msyn_param_set *cal)
 static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
 {
     char path[4200], err[256];
-    int n = in->n_target, N = in->N, rc = 0;
+    int n = in->n_target, N = in->ci.n_synergies, rc = 0;
     double *x = malloc(sizeof(double) * (size_t)n * (size_t)(1 + 2 * N));
     double *c0 = x + n, *c1 = c0 + (size_t)n * (size_t)N;
     for (int k = 0; k < n; k++)
@@ -372,7 +344,7 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
         int np = N < 8 ? N : 8;
         for (int j = 0; j < np; j++) {
             for (int k = 0; k < n; k++) {
-                c0[(size_t)j * (size_t)n + (size_t)k] = in->C_init[(size_t)k * (size_t)N + (size_t)j];
+                c0[(size_t)j * (size_t)n + (size_t)k] = in->ci.C_init[(size_t)k * (size_t)N + (size_t)j];
                 c1[(size_t)j * (size_t)n + (size_t)k] = res->C_adapted[(size_t)k * (size_t)N + (size_t)j];
             }
             ser[2 * j] = (msyn_series){"extracted", x, c0 + (size_t)j * (size_t)n, n, 0, 7};
@@ -384,21 +356,21 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
                              220 * np + 60, p, np, 1, err, sizeof err);
     }
     // fig. 7: W, one bar panel per synergy
-    if (!rc && in->W_all) {
+    if (!rc && in->ci.W_all) {
         const double *rows[16];
         char titles[16][32];
         const char *tp[16];
-        double *wt = malloc(sizeof(double) * (size_t)N * (size_t)in->w_rows);
+        double *wt = malloc(sizeof(double) * (size_t)N * (size_t)in->ci.n_channels);
         int np = N < 16 ? N : 16;
         for (int j = 0; j < np; j++) {
-            for (int i = 0; i < in->w_rows; i++)
-                wt[(size_t)j * (size_t)in->w_rows + (size_t)i] = in->W_all[(size_t)i * (size_t)N + (size_t)j];
-            rows[j] = wt + (size_t)j * (size_t)in->w_rows;
+            for (int i = 0; i < in->ci.n_channels; i++)
+                wt[(size_t)j * (size_t)in->ci.n_channels + (size_t)i] = in->ci.W_all[(size_t)i * (size_t)N + (size_t)j];
+            rows[j] = wt + (size_t)j * (size_t)in->ci.n_channels;
             snprintf(titles[j], sizeof titles[j], "w%d", j + 1);
             tp[j] = titles[j];
         }
         rc = msyn_plot_bars(msyn_cli_path(path, sizeof path, job->out, "synergies.png"), 900,
-                            150 * np + 80, "Synergies W", (const char *const *)in->w_names, in->w_rows,
+                            150 * np + 80, "Synergies W", (const char *const *)in->w_names, in->ci.n_channels,
                             rows, tp, np, err, sizeof err);
         free(wt);
     }
@@ -411,7 +383,7 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
 static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
 {
     char path[4200], err[512];
-    int n = in->n_target, N = in->N, rc = 0;
+    int n = in->n_target, N = in->ci.n_synergies, rc = 0;
     // trajectories: target and each stage's simulation (deg)
     int cols = 1 + 3 + 3 * res->n_stages;
     char names[16][64];
@@ -447,7 +419,7 @@ static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipel
     for (int j = 0; j < N && j < 32; j++)
         snprintf(cnames[j], 16, "c%d", j + 1), ccn[1 + j] = cnames[j];
     for (int which = 0; which < 2 && !rc; which++) {
-        const double *C = which ? res->C_adapted : in->C_init;
+        const double *C = which ? res->C_adapted : in->ci.C_init;
         rc = msyn_table_init(&t, n, 1 + N, ccn, NULL, NULL);
         for (int k = 0; !rc && k < n; k++) {
             t.data[(size_t)k * (size_t)(1 + N)] = in->t[k] + in->t_offset;
@@ -467,7 +439,7 @@ static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipel
             snprintf(wnames[j], 16, "w%d", j + 1), wn[j] = wnames[j];
         rc = msyn_table_init(&t, MUSCLES, N, wn, "muscle", model_names);
         if (!rc) {
-            memcpy(t.data, in->W, sizeof(double) * MUSCLES * (size_t)N);
+            memcpy(t.data, in->ci.W, sizeof(double) * MUSCLES * (size_t)N);
             rc = msyn_table_write(msyn_cli_path(path, sizeof path, job->out, "W.csv"), &t, 9, err,
                                   sizeof err);
         }
@@ -497,10 +469,10 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     json_object_object_add(r, "total_seconds", json_object_new_double(res->total_seconds));
     json_object *x = json_object_new_object();
     json_object_object_add(x, "source", json_object_new_string(job->emg ? "emg" : "given"));
-    json_object_object_add(x, "n_synergies", json_object_new_int(in->N));
+    json_object_object_add(x, "n_synergies", json_object_new_int(in->ci.n_synergies));
     if (job->emg) {
-        json_object_object_add(x, "vaf", json_object_new_double(in->vaf));
-        json_object_object_add(x, "throws_found", json_object_new_int(in->throws_found));
+        json_object_object_add(x, "vaf", json_object_new_double(in->ci.vaf));
+        json_object_object_add(x, "throws_found", json_object_new_int(in->ci.throws_found));
         json_object_object_add(x, "seconds", json_object_new_double(in->extract_seconds));
     }
     json_object_object_add(r, "extraction", x);
@@ -560,8 +532,8 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
 static void print_table(const inputs *in, const msyn_pipeline_result *res, const msyn_job *job)
 {
     if (job->emg)
-        printf("synergies: N = %d from %s (VAF %.3f), %d throws averaged, %.2f s\n", in->N, job->emg,
-               in->vaf, in->throws_found, in->extract_seconds);
+        printf("synergies: N = %d from %s (VAF %.3f), %d throws averaged, %.2f s\n", in->ci.n_synergies, job->emg,
+               in->ci.vaf, in->ci.throws_found, in->extract_seconds);
     printf("%-11s %9s %9s %9s   %9s %9s %9s %9s\n", "stage", "r2 sh", "r2 el", "r2 wr", "RMSE sh",
            "RMSE el", "RMSE wr", "seconds");
     for (int s = 0; s < res->n_stages; s++) {
@@ -580,75 +552,101 @@ static void print_table(const inputs *in, const msyn_pipeline_result *res, const
                job->options.passes, res->total_seconds);
 }
 
-int msyn_job_run(const msyn_job *job)
+// The initial muscle parameters (the file's or the defaults), m1..m6; 0 or an exit status.
+static int load_params(const msyn_job *job, inputs *in)
 {
-    static inputs in;
-    memset(&in, 0, sizeof in);
     char err[512];
-    int status = load_target(job, &in);
-    if (!status) {
-        if (job->params) {
-            if (msyn_param_set_read(job->params, &in.params, err, sizeof err))
-                status = bad(job, err);
-        } else {
-            msyn_arm_param_defaults(&in.params);
-        }
+    if (job->params) {
+        if (msyn_param_set_read(job->params, &in->params, err, sizeof err))
+            return bad(job, err);
+    } else {
+        msyn_arm_param_defaults(&in->params);
     }
-    for (int i = 0; !status && i < in.params.n_muscles; i++)
-        if (i >= MUSCLES || strcmp(in.params.names[i], model_names[i]) != 0) {
+    for (int i = 0; i < in->params.n_muscles; i++)
+        if (i >= MUSCLES || strcmp(in->params.names[i], model_names[i]) != 0) {
             snprintf(err, sizeof err, "%s: the pipeline's arm has muscles m1..m6, in that order",
                      job->params ? job->params : "parameters");
-            status = bad(job, err);
+            return bad(job, err);
         }
-    if (!status && in.params.n_muscles != MUSCLES)
-        status = bad(job, "the pipeline's arm needs six muscles m1..m6");
+    if (in->params.n_muscles != MUSCLES)
+        return bad(job, "the pipeline's arm needs six muscles m1..m6");
+    return 0;
+}
+
+// Everything the pipeline is given, into in; 0 or an exit status.
+static int load_inputs(const msyn_job *job, inputs *in)
+{
+    char err[512];
+    int status = load_target(job, in);
+    if (!status)
+        status = load_params(job, in);
     if (!status) {
-        in.sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
-        if (in.sk) // nothing is drawn or collided while replaying: pose only what the arm feels
-            in.sk->lazy_kinematic = !in.sk->geom;
-        if (!in.sk)
+        in->sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+        if (in->sk) // nothing is drawn or collided while replaying: pose only what the arm feels
+            in->sk->lazy_kinematic = !in->sk->geom;
+        if (!in->sk)
             status = MSYN_EXIT_INTERNAL, fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
         for (int j = 0; !status && j < 3; j++)
-            in.flex[j] = msyn_skeleton_find_dof(in.sk, msyn_skeleton_flexion_dofs[j]);
+            in->flex[j] = msyn_skeleton_find_dof(in->sk, msyn_skeleton_flexion_dofs[j]);
     }
     if (!status && (job->kinematics || job->bvh))
-        status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in.sk, in.t_offset,
-                                      in.t[in.n_target - 1], job->dt, job->hold_arm, &in.kin);
+        status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in->sk, in->t_offset,
+                                      in->t[in->n_target - 1], job->dt, job->hold_arm, &in->kin);
     if (!status)
-        status = job->emg ? load_emg(job, &in) : load_synergies(job, &in);
+        status = job->emg ? load_emg(job, in) : load_synergies(job, in);
     if (!status && msyn_cli_mkdir(job->cmd, job->out))
         status = MSYN_EXIT_BAD_INPUT;
-    if (status) {
-        free_inputs(&in);
-        return status;
-    }
-    msyn_pipeline_input pin = {.skeleton = in.sk, .dof_names = msyn_arm_dof_names,
-                               .kinematics = in.kin.n ? &in.kin.q : NULL,
-                               .kinematics_rate = in.kin.n ? &in.kin.qd : NULL, .target_time = in.t,
-                               .target = in.q, .n_target = in.n_target, .params = &in.params,
-                               .W = in.W, .n_synergies = in.N, .C_init = in.C_init, .dt = job->dt};
-    memcpy(pin.flexion_dof, in.flex, sizeof in.flex);
+    return status;
+}
+
+// The three stages on the loaded inputs, then the table and the files; an exit status.
+static int run_pipeline(const msyn_job *job, const inputs *in, msyn_pipeline_result *res)
+{
+    char err[512];
+    int status = MSYN_EXIT_OK;
+    msyn_pipeline_input pin = {.skeleton = in->sk, .dof_names = msyn_arm_dof_names,
+                               .kinematics = in->kin.n ? &in->kin.q : NULL,
+                               .kinematics_rate = in->kin.n ? &in->kin.qd : NULL,
+                               .target_time = in->t, .target = in->q, .n_target = in->n_target,
+                               .params = &in->params, .W = in->ci.W,
+                               .n_synergies = in->ci.n_synergies, .C_init = in->ci.C_init,
+                               .dt = job->dt};
+    memcpy(pin.flexion_dof, in->flex, sizeof in->flex);
     msyn_pipeline_options opt = job->options;
     if (isatty(2)) {
         opt.calibrate.progress = calib_progress;
         opt.adapt.progress = adapt_progress;
     }
-    static msyn_pipeline_result res;
-    int rc = msyn_pipeline_run(&pin, &opt, &res, err, sizeof err);
+    int rc = msyn_pipeline_run(&pin, &opt, res, err, sizeof err);
     if (isatty(2))
         fprintf(stderr, "\r%78s\r", "");
-    if (res.n_stages > 0 && (!job->quiet || rc))
-        print_table(&in, &res, job);
+    if (res->n_stages > 0 && (!job->quiet || rc))
+        print_table(in, res, job);
     if (rc) {
         fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
         status = rc == MSYN_EDIVERGED || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
-    } else if (write_outputs(job, &in, &res) || write_report(job, &in, &res) || figures(job, &in, &res)) {
+    } else if (write_outputs(job, in, res) || write_report(job, in, res) || figures(job, in, res)) {
         status = MSYN_EXIT_INTERNAL;
     } else if (!job->quiet) {
         printf("wrote %s/ (report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv, "
                "params_calibrated.json, figures)\n", job->out);
     }
-    msyn_pipeline_result_free(&res);
-    free_inputs(&in);
+    return status;
+}
+
+int msyn_job_run(const msyn_job *job)
+{
+    inputs *in = calloc(1, sizeof *in);
+    msyn_pipeline_result *res = calloc(1, sizeof *res);
+    int status = in && res ? load_inputs(job, in) : MSYN_EXIT_INTERNAL;
+    if (!in || !res)
+        fprintf(stderr, "msyn %s: out of memory\n", job->cmd);
+    else if (!status)
+        status = run_pipeline(job, in, res);
+    if (res)
+        msyn_pipeline_result_free(res);
+    if (in)
+        free_inputs(in);
+    free(in), free(res);
     return status;
 }
