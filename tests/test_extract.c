@@ -1,6 +1,8 @@
 // Synergy extraction end to end: the pyomeca recording (13 channels of raw
 // shoulder EMG at 2 kHz) through the EMG chain and NMF with N by the VAF rule;
-// `msyn extract` outputs and its bad-input messages; named W/C files.
+// `msyn extract` outputs and its bad-input messages; named W/C files;
+// msyn_extract_trials on planted envelopes (concatenation, normalisation,
+// kept rows, where a bad channel is).
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,6 +22,7 @@
 #include "emg.h"
 #include "errors.h"
 #include "nmf.h"
+#include "synergy_extract.h"
 #include "synergy_set.h"
 
 #define PYOMECA "models/data/pyomeca/markers_analogs_emg.csv"
@@ -330,6 +333,66 @@ static int teardown(void **s)
     return system(cmd) == 0 ? 0 : -1;
 }
 
+// Two envelope trials of a planted rank-1 A = w c(t), w = (1, 2, 4): N = 1
+// recovers it (VAF 1), each channel divided by its maximum 4 w_i, the second
+// trial's times following the first's one sample on, the kept rows renamed;
+// a channel zero throughout is named.
+static void trials_planted(void **s)
+{
+    (void)s;
+    const double w[3] = {1, 2, 4}, c1[4] = {1, 2, 3, 4}, c2[3] = {3, 1, 2};
+    double d1[12], d2[9];
+    for (int i = 0; i < 3; i++) {
+        for (int t = 0; t < 4; t++)
+            d1[i * 4 + t] = w[i] * c1[t];
+        for (int t = 0; t < 3; t++)
+            d2[i * 3 + t] = w[i] * c2[t];
+    }
+    msyn_emg_trial tr[2] = {{d1, 4, 10.0}, {d2, 3, 10.0}};
+    const char *names[3] = {"a", "b", "c"}, *keep[2] = {"c", "a"}, *as[2] = {"m1", "m2"};
+    msyn_trials_def d = msyn_default_trials_def();
+    d.envelope = 1;
+    d.extract.n_synergies = 1;
+    d.keep = keep, d.keep_as = as, d.n_keep = 2;
+    msyn_trials_result r;
+    char err[256];
+    assert_int_equal(msyn_extract_trials(tr, 2, 3, names, &d, &r, err, sizeof err), 0);
+    assert_int_equal(r.n_samples, 7);
+    assert_float_equal(r.rate, 10.0, 0);
+    assert_float_equal(r.nmf.vaf, 1.0, 1e-9);
+    for (int i = 0; i < 3; i++)
+        assert_float_equal(r.scale[i], 4 * w[i], 1e-12);
+    const double times[7] = {0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+    for (int t = 0; t < 7; t++)
+        assert_float_equal(r.all.time[t], times[t], 1e-12);
+    // normalised rows are all c(t) / 4: W's column (unit max) is (1, 1, 1)
+    for (int i = 0; i < 3; i++)
+        assert_float_equal(r.all.W[i], 1.0, 1e-6);
+    assert_float_equal(r.all.C[0], 0.25, 1e-6);
+    assert_float_equal(r.all.C[4], 0.75, 1e-6);
+    assert_string_equal(r.kept.muscles[0], "m1");
+    assert_int_equal(r.kept.n_muscles, 2);
+    assert_float_equal(r.vaf_kept, 1.0, 1e-9);
+    msyn_trials_result_free(&r);
+    for (int t = 0; t < 3; t++)
+        d2[1 * 3 + t] = 0.0, d1[1 * 4 + t] = 0.0;
+    d1[1 * 4 + 3] = 0.0;
+    d.n_keep = 0;
+    assert_int_equal(msyn_extract_trials(tr, 2, 3, names, &d, &r, err, sizeof err), MSYN_EINVAL);
+    assert_int_equal(r.failed_channel, 1);
+    assert_non_null(strstr(err, "zero throughout"));
+    msyn_trials_result_free(&r);
+    d1[0] = -1.0; // not an envelope
+    assert_int_equal(msyn_extract_trials(tr, 2, 3, names, &d, &r, err, sizeof err), MSYN_EINVAL);
+    assert_int_equal(r.failed_trial, 0);
+    assert_int_equal(r.failed_channel, 0);
+    msyn_trials_result_free(&r);
+    tr[1].fs = 20.0; // rates that differ, no common rate given
+    assert_int_equal(msyn_extract_trials(tr, 2, 3, names, &d, &r, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "20 Hz"));
+    msyn_trials_result_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -337,6 +400,7 @@ int main(void)
         cmocka_unit_test(cli_outputs),
         cmocka_unit_test(cli_bad_input),
         cmocka_unit_test(synergy_files),
+        cmocka_unit_test(trials_planted),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
