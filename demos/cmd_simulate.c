@@ -193,13 +193,77 @@ static int parse_q0(const char *text, double q0[3])
     return 0;
 }
 
-int msyn_cmd_simulate(int argc, char **argv)
+// The command line.
+typedef struct sim_args {
+    const char *model_name, *params, *acts, *excs, *syn, *coeffs, *out, *kin_csv, *bvh;
+    double dt, duration, rate, q0deg[3];
+    int hold, locked[3];
+} sim_args;
+
+// One run (on the heap): the arguments, the inputs, the rig, the model, the rows recorded.
+typedef struct sim_job {
+    sim_args a;
+    msyn_param_set ps;
+    msyn_table in, wt;
+    double *values, *W, *times;
+    int n_ch, skeleton;
+    msyn_bench_arm arm;
+    skeleton_rig sr;
+    dJointID hinge[3];
+    dWorldID world;
+    msyn_model *model;
+    msyn_state *st;
+    recorder rec;
+} sim_job;
+
+static void free_job(sim_job *j)
 {
-    const char *model_name = NULL, *params = NULL, *acts = NULL, *excs = NULL, *syn = NULL,
-               *coeffs = NULL, *out = NULL;
-    double dt = 0.001, duration = -1, rate = 100, q0deg[3] = {0, 0, 0};
-    int hold = 0, locked[3] = {0, 0, 0};
-    const char *kin_csv = NULL, *bvh = NULL;
+    free(j->rec.data);
+    msyn_state_destroy(j->st);
+    msyn_model_destroy(j->model);
+    if (j->sr.sk)
+        msyn_skeleton_destroy(j->sr.sk);
+    msyn_kinematics_free(&j->sr.kin);
+    free(j->sr.q), free(j->sr.qd);
+    if (j->arm.world)
+        msyn_bench_arm_destroy(&j->arm);
+    free(j->times), free(j->values), free(j->W);
+    msyn_table_free(&j->in);
+    msyn_table_free(&j->wt);
+}
+
+// One option into a; 0 or an exit status.
+static int parse_option(sim_args *a, int c, const char *arg)
+{
+    switch (c) {
+    case 'm': a->model_name = arg; return 0;
+    case 'p': a->params = arg; return 0;
+    case 'a': a->acts = arg; return 0;
+    case 'e': a->excs = arg; return 0;
+    case 'w': a->syn = arg; return 0;
+    case 'c': a->coeffs = arg; return 0;
+    case 'o': a->out = arg; return 0;
+    case 'H': a->hold = 1; return 0;
+    case 'k': a->kin_csv = arg; return 0;
+    case 'b': a->bvh = arg; return 0;
+    case 'L': return parse_lock(arg, a->locked) ? MSYN_EXIT_BAD_INPUT : 0;
+    case 't': return msyn_cli_double("simulate", "dt", arg, &a->dt) ? MSYN_EXIT_BAD_INPUT : 0;
+    case 'd': return msyn_cli_double("simulate", "duration", arg, &a->duration) ? MSYN_EXIT_BAD_INPUT : 0;
+    case 'r': return msyn_cli_double("simulate", "rate", arg, &a->rate) ? MSYN_EXIT_BAD_INPUT : 0;
+    case 'q':
+        if (parse_q0(arg, a->q0deg)) {
+            fprintf(stderr, "msyn simulate: --q0: '%s' is not three numbers S,E,W\n", arg);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        return 0;
+    case 'h': help(stdout); return MSYN_EXIT_OK;
+    default: help(stderr); return MSYN_EXIT_BAD_INPUT;
+    }
+}
+
+// The options into a; -1 to go on, else the exit status.
+static int parse_args(sim_args *a, int argc, char **argv)
+{
     static const struct option opts[] = {
         {"lock", required_argument, 0, 'L'},        {"kinematics", required_argument, 0, 'k'},
         {"bvh", required_argument, 0, 'b'},
@@ -212,282 +276,264 @@ int msyn_cmd_simulate(int argc, char **argv)
         {"help", no_argument, 0, 'h'},              {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
-        switch (c) {
-        case 'm': model_name = optarg; break;
-        case 'p': params = optarg; break;
-        case 'a': acts = optarg; break;
-        case 'e': excs = optarg; break;
-        case 'w': syn = optarg; break;
-        case 'c': coeffs = optarg; break;
-        case 'o': out = optarg; break;
-        case 'H': hold = 1; break;
-        case 'k': kin_csv = optarg; break;
-        case 'b': bvh = optarg; break;
-        case 'L':
-            if (parse_lock(optarg, locked))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 't':
-            if (msyn_cli_double("simulate", "dt", optarg, &dt))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'd':
-            if (msyn_cli_double("simulate", "duration", optarg, &duration))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'r':
-            if (msyn_cli_double("simulate", "rate", optarg, &rate))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'q':
-            if (parse_q0(optarg, q0deg)) {
-                fprintf(stderr, "msyn simulate: --q0: '%s' is not three numbers S,E,W\n", optarg);
-                return MSYN_EXIT_BAD_INPUT;
-            }
-            break;
-        case 'h': help(stdout); return MSYN_EXIT_OK;
-        default: help(stderr); return MSYN_EXIT_BAD_INPUT;
-        }
+        int status = parse_option(a, c, optarg);
+        if (status || c == 'h')
+            return status;
     }
     const char *bad = NULL;
     if (optind < argc)
         bad = "unexpected argument";
-    else if (!model_name)
+    else if (!a->model_name)
         bad = "--model is required";
-    else if (strcmp(model_name, "arm") != 0 && strcmp(model_name, "skeleton") != 0)
+    else if (strcmp(a->model_name, "arm") != 0 && strcmp(a->model_name, "skeleton") != 0)
         bad = "--model must be 'arm' or 'skeleton'";
-    else if ((kin_csv || bvh) && strcmp(model_name, "skeleton") != 0)
+    else if ((a->kin_csv || a->bvh) && strcmp(a->model_name, "skeleton") != 0)
         bad = "--kinematics and --bvh drive the skeleton's other DOF: they need --model skeleton";
-    else if (kin_csv && bvh)
+    else if (a->kin_csv && a->bvh)
         bad = "give --kinematics or --bvh, not both";
-    else if (!out)
+    else if (!a->out)
         bad = "--out is required";
-    else if (!!acts + !!excs + !!(syn || coeffs) != 1)
+    else if (!!a->acts + !!a->excs + !!(a->syn || a->coeffs) != 1)
         bad = "give exactly one of --activations, --excitations, --synergies with --coeffs";
-    else if (!!syn != !!coeffs)
+    else if (!!a->syn != !!a->coeffs)
         bad = "--synergies and --coeffs go together";
-    else if (!(dt > 0))
+    else if (!(a->dt > 0))
         bad = "--dt must be > 0";
-    else if (!(rate > 0) || rate * dt > 1.0 + 1e-9)
+    else if (!(a->rate > 0) || a->rate * a->dt > 1.0 + 1e-9)
         bad = "--rate must be > 0 and at most 1/dt";
     if (bad) {
         fprintf(stderr, "msyn simulate: %s%s%s\n", bad, optind < argc ? ": " : "",
                 optind < argc ? argv[optind] : "");
         return MSYN_EXIT_BAD_INPUT;
     }
+    return -1;
+}
+
+// The input table (and W), as values (rows x n_ch) and times; 0 or an exit status.
+static int load_inputs(sim_job *j)
+{
     char err[512];
-    static msyn_param_set ps;
-    if (params) {
-        if (msyn_param_set_read(params, &ps, err, sizeof err)) {
-            fprintf(stderr, "msyn simulate: %s\n", err);
+    const sim_args *a = &j->a;
+    const char *in_path = a->acts ? a->acts : a->excs ? a->excs : a->coeffs;
+    j->n_ch = j->ps.n_muscles;
+    if (msyn_table_read(in_path, 0, &j->in, err, sizeof err) ||
+        msyn_table_check_time(&j->in, in_path, 1, err, sizeof err) ||
+        (a->syn && msyn_table_read(a->syn, 1, &j->wt, err, sizeof err))) {
+        fprintf(stderr, "msyn simulate: %s\n", err);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    const msyn_table *in = &j->in;
+    if (a->syn && in->n_cols - 1 != (j->n_ch = j->wt.n_cols)) {
+        fprintf(stderr, "msyn simulate: %s has %d coefficient columns, %s has %d synergies\n",
+                a->coeffs, in->n_cols - 1, a->syn, j->n_ch);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    if (a->syn)
+        j->W = malloc(sizeof(double) * (size_t)j->ps.n_muscles * (size_t)j->n_ch);
+    j->values = malloc(sizeof(double) * (size_t)in->n_rows * (size_t)j->n_ch);
+    j->times = malloc(sizeof(double) * (size_t)in->n_rows);
+    if (!j->values || !j->times || (a->syn && !j->W))
+        return MSYN_EXIT_INTERNAL;
+    for (int r = 0; r < in->n_rows; r++)
+        j->times[r] = in->data[(size_t)r * (size_t)in->n_cols];
+    if (!a->syn)
+        return muscle_columns(in, in_path, &j->ps, 0.0, 1.0, j->values) ? MSYN_EXIT_BAD_INPUT : 0;
+    if (synergy_rows(&j->wt, a->syn, &j->ps, j->W))
+        return MSYN_EXIT_BAD_INPUT;
+    for (int r = 0; r < in->n_rows; r++)
+        for (int c = 0; c < j->n_ch; c++) {
+            double v = in->data[(size_t)r * (size_t)in->n_cols + (size_t)c + 1];
+            if (v < 0) {
+                fprintf(stderr, "msyn simulate: %s:%d:%d (%s): coefficient %g is negative\n",
+                        a->coeffs, msyn_table_line(in, r), c + 2, in->names[c + 1], v);
+                return MSYN_EXIT_BAD_INPUT;
+            }
+            j->values[(size_t)r * (size_t)j->n_ch + (size_t)c] = v;
+        }
+    return 0;
+}
+
+// The rig: the bench arm, or the skeleton with its other DOF kinematic; 0 or an exit status.
+static int make_rig(sim_job *j, double duration)
+{
+    char err[512];
+    if (!j->skeleton) {
+        if (msyn_bench_arm_create(&j->arm))
+            return MSYN_EXIT_INTERNAL;
+        memcpy(j->hinge, j->arm.joint, sizeof j->hinge);
+        j->world = j->arm.world;
+        return 0;
+    }
+    skeleton_rig *sr = &j->sr;
+    sr->sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+    if (!sr->sk) {
+        fprintf(stderr, "msyn simulate: %s\n", err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    const char *dyn[4] = {msyn_skeleton_flexion_dofs[0], msyn_skeleton_flexion_dofs[1],
+                          msyn_skeleton_flexion_dofs[2], NULL};
+    msyn_skeleton_set_all_kinematic_except(sr->sk, dyn);
+    for (int k = 0; k < 3; k++)
+        j->hinge[k] = msyn_skeleton_hinge(sr->sk, msyn_skeleton_flexion_dofs[k]);
+    j->world = sr->sk->world;
+    sr->q = calloc((size_t)sr->sk->n_dof, sizeof(double));
+    sr->qd = calloc((size_t)sr->sk->n_dof, sizeof(double));
+    if (j->a.kin_csv || j->a.bvh)
+        return msyn_kinematics_load("simulate", j->a.kin_csv, j->a.bvh, sr->sk, 0.0, duration,
+                                    j->a.dt, 0, &sr->kin);
+    return 0;
+}
+
+// q0 within the hinges' ranges, the muscles bound to them; 0 or an exit status.
+static int make_model(sim_job *j)
+{
+    char err[512];
+    for (int k = 0; k < 3; k++) {
+        double lo = dJointGetHingeParam(j->hinge[k], dParamLoStop) * 180 / M_PI;
+        double hi = dJointGetHingeParam(j->hinge[k], dParamHiStop) * 180 / M_PI;
+        if (j->a.q0deg[k] < lo - 1e-9 || j->a.q0deg[k] > hi + 1e-9) {
+            fprintf(stderr, "msyn simulate: --q0: %s %g deg is outside the joint's range [%g, %g]\n",
+                    msyn_arm_dof_names[k], j->a.q0deg[k], lo, hi);
             return MSYN_EXIT_BAD_INPUT;
         }
-    } else {
-        msyn_arm_param_defaults(&ps);
     }
-
-    // inputs
-    const char *in_path = acts ? acts : excs ? excs : coeffs;
-    msyn_table in = {0}, wt = {0};
-    double *values = NULL, *W = NULL;
-    int status = MSYN_EXIT_BAD_INPUT, n_ch = ps.n_muscles;
-    if (msyn_table_read(in_path, 0, &in, err, sizeof err) ||
-        msyn_table_check_time(&in, in_path, 1, err, sizeof err)) {
+    if (msyn_param_set_bind(&j->ps, msyn_arm_dof_names, j->hinge, 3, err, sizeof err)) {
+        fprintf(stderr, "msyn simulate: %s: %s\n", j->a.params ? j->a.params : "defaults", err);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    msyn_model_def md = msyn_param_set_model_def(&j->ps);
+    md.synergies = j->W;
+    md.n_synergies = j->a.syn ? j->n_ch : 0;
+    j->model = msyn_model_create(&md, err, sizeof err);
+    if (!j->model) {
         fprintf(stderr, "msyn simulate: %s\n", err);
-        goto done;
+        return MSYN_EXIT_BAD_INPUT;
     }
-    if (syn) {
-        if (msyn_table_read(syn, 1, &wt, err, sizeof err)) {
-            fprintf(stderr, "msyn simulate: %s\n", err);
-            goto done;
-        }
-        n_ch = wt.n_cols;
-        if (in.n_cols - 1 != n_ch) {
-            fprintf(stderr, "msyn simulate: %s has %d coefficient columns, %s has %d synergies\n",
-                    coeffs, in.n_cols - 1, syn, n_ch);
-            goto done;
-        }
-        W = malloc(sizeof(double) * (size_t)ps.n_muscles * (size_t)n_ch);
-    }
-    values = malloc(sizeof(double) * (size_t)in.n_rows * (size_t)n_ch);
-    double *times = malloc(sizeof(double) * (size_t)in.n_rows);
-    if (!values || !times || (syn && !W)) {
-        free(times);
-        status = MSYN_EXIT_INTERNAL;
-        goto done;
-    }
-    for (int r = 0; r < in.n_rows; r++)
-        times[r] = in.data[(size_t)r * (size_t)in.n_cols];
-    if (syn) {
-        if (synergy_rows(&wt, syn, &ps, W)) {
-            free(times);
-            goto done;
-        }
-        for (int r = 0; r < in.n_rows; r++)
-            for (int c = 0; c < n_ch; c++) {
-                double v = in.data[(size_t)r * (size_t)in.n_cols + (size_t)c + 1];
-                if (v < 0) {
-                    fprintf(stderr, "msyn simulate: %s:%d:%d (%s): coefficient %g is negative\n",
-                            coeffs, msyn_table_line(&in, r), c + 2, in.names[c + 1], v);
-                    free(times);
-                    goto done;
-                }
-                values[(size_t)r * (size_t)n_ch + (size_t)c] = v;
-            }
-    } else if (muscle_columns(&in, in_path, &ps, 0.0, 1.0, values)) {
-        free(times);
-        goto done;
-    }
+    j->st = msyn_state_create(j->model);
+    return 0;
+}
 
-    // the rig: the bench arm, or the skeleton with its other DOF kinematic
-    int skeleton = !strcmp(model_name, "skeleton");
-    double sim_duration = duration >= 0 ? duration : times[in.n_rows - 1];
-    msyn_bench_arm arm = {0};
-    static skeleton_rig sr;
-    memset(&sr, 0, sizeof sr);
-    dJointID hinge[3];
-    dWorldID world;
-    if (skeleton) {
-        sr.sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
-        if (!sr.sk) {
-            fprintf(stderr, "msyn simulate: %s\n", err);
-            free(times);
-            status = MSYN_EXIT_INTERNAL;
-            goto done;
-        }
-        const char *dyn[4] = {msyn_skeleton_flexion_dofs[0], msyn_skeleton_flexion_dofs[1],
-                              msyn_skeleton_flexion_dofs[2], NULL};
-        msyn_skeleton_set_all_kinematic_except(sr.sk, dyn);
-        for (int k = 0; k < 3; k++)
-            hinge[k] = msyn_skeleton_hinge(sr.sk, msyn_skeleton_flexion_dofs[k]);
-        world = sr.sk->world;
-        sr.q = calloc((size_t)sr.sk->n_dof, sizeof(double));
-        sr.qd = calloc((size_t)sr.sk->n_dof, sizeof(double));
-        if ((kin_csv || bvh) &&
-            (status = msyn_kinematics_load("simulate", kin_csv, bvh, sr.sk, 0.0, sim_duration, dt, 0,
-                                           &sr.kin)) != 0) {
-            free(times);
-            msyn_skeleton_destroy(sr.sk);
-            free(sr.q), free(sr.qd);
-            goto done;
-        }
-        status = MSYN_EXIT_BAD_INPUT;
-    } else {
-        if (msyn_bench_arm_create(&arm)) {
-            free(times);
-            status = MSYN_EXIT_INTERNAL;
-            goto done;
-        }
-        memcpy(hinge, arm.joint, sizeof hinge);
-        world = arm.world;
-    }
-    msyn_model *model = NULL;
-    msyn_state *st = NULL;
-    recorder rec = {0};
-    for (int k = 0; k < 3; k++) {
-        double lo = dJointGetHingeParam(hinge[k], dParamLoStop) * 180 / M_PI;
-        double hi = dJointGetHingeParam(hinge[k], dParamHiStop) * 180 / M_PI;
-        if (q0deg[k] < lo - 1e-9 || q0deg[k] > hi + 1e-9) {
-            fprintf(stderr, "msyn simulate: --q0: %s %g deg is outside the joint's range [%g, %g]\n",
-                    msyn_arm_dof_names[k], q0deg[k], lo, hi);
-            goto sim_done;
-        }
-    }
-    if (msyn_param_set_bind(&ps, msyn_arm_dof_names, hinge, 3, err, sizeof err)) {
-        fprintf(stderr, "msyn simulate: %s: %s\n", params ? params : "defaults", err);
-        goto sim_done;
-    }
-    msyn_model_def md = msyn_param_set_model_def(&ps);
-    md.synergies = W;
-    md.n_synergies = syn ? n_ch : 0;
-    model = msyn_model_create(&md, err, sizeof err);
-    if (!model) {
-        fprintf(stderr, "msyn simulate: %s\n", err);
-        goto sim_done;
-    }
-    st = msyn_state_create(model);
+// The start pose q0 (and the other DOF's first sample); locked DOF held there.
+static void set_start(sim_job *j)
+{
     double q0[3];
     for (int k = 0; k < 3; k++)
-        q0[k] = q0deg[k] * M_PI / 180.0;
-    if (skeleton) {
-        skeleton_targets(&sr, 0.0);
+        q0[k] = j->a.q0deg[k] * M_PI / 180.0;
+    if (j->skeleton) {
+        skeleton_rig *sr = &j->sr;
+        skeleton_targets(sr, 0.0);
         for (int k = 0; k < 3; k++)
-            sr.q[msyn_skeleton_find_dof(sr.sk, msyn_skeleton_flexion_dofs[k])] = q0[k],
-            sr.qd[msyn_skeleton_find_dof(sr.sk, msyn_skeleton_flexion_dofs[k])] = 0.0;
-        msyn_skeleton_set_pose(sr.sk, sr.q, sr.qd);
+            sr->q[msyn_skeleton_find_dof(sr->sk, msyn_skeleton_flexion_dofs[k])] = q0[k],
+            sr->qd[msyn_skeleton_find_dof(sr->sk, msyn_skeleton_flexion_dofs[k])] = 0.0;
+        msyn_skeleton_set_pose(sr->sk, sr->q, sr->qd);
     } else {
-        msyn_bench_arm_set_pose(&arm, q0, NULL);
+        msyn_bench_arm_set_pose(&j->arm, q0, NULL);
     }
     for (int k = 0; k < 3; k++)
-        if (locked[k]) {
-            dJointSetHingeParam(hinge[k], dParamLoStop, q0[k]);
-            dJointSetHingeParam(hinge[k], dParamHiStop, q0[k]);
+        if (j->a.locked[k]) {
+            dJointSetHingeParam(j->hinge[k], dParamLoStop, q0[k]);
+            dJointSetHingeParam(j->hinge[k], dParamHiStop, q0[k]);
         }
-    msyn_rig rig = {.world = world, .n_dofs = 3, .before_step = skeleton ? skeleton_step : NULL,
-                    .ctx = &sr};
+}
+
+// The simulation (msyn_simulate), its rows into j->rec; 0 or an exit status.
+static int run(sim_job *j, double duration)
+{
+    char err[512];
+    const sim_args *a = &j->a;
+    msyn_rig rig = {.world = j->world, .n_dofs = 3, .before_step = j->skeleton ? skeleton_step : NULL,
+                    .ctx = &j->sr};
     for (int k = 0; k < 3; k++)
-        rig.dof[k] = hinge[k], rig.dof_name[k] = msyn_arm_dof_names[k];
-    msyn_signal sig = {.n_samples = in.n_rows, .n_channels = n_ch, .time = times, .value = values,
-                       .hold = hold};
+        rig.dof[k] = j->hinge[k], rig.dof_name[k] = msyn_arm_dof_names[k];
+    msyn_signal sig = {.n_samples = j->in.n_rows, .n_channels = j->n_ch, .time = j->times,
+                       .value = j->values, .hold = a->hold};
     msyn_sim_options o = msyn_default_sim_options();
-    o.dt = dt;
-    o.rate = rate;
-    o.duration = sim_duration;
-    o.drive = acts ? MSYN_DRIVE_ACTIVATIONS : excs ? MSYN_DRIVE_EXCITATIONS : MSYN_DRIVE_SYNERGIES;
-    rec.n_cols = 1 + 2 * rig.n_dofs + 4 * ps.n_muscles;
-    int rc = msyn_simulate(model, st, &rig, &sig, &o, record, &rec, err, sizeof err);
-    if (rc) {
-        fprintf(stderr, "msyn simulate: %s\n", rc == MSYN_ENOMEM ? "out of memory" : err);
-        status = rc == MSYN_EDIVERGED || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
-        goto sim_done;
-    }
-    {
-        char **names = malloc(sizeof(char *) * (size_t)rec.n_cols);
-        char *store = malloc((size_t)rec.n_cols * 64);
-        int k = 0;
+    o.dt = a->dt;
+    o.rate = a->rate;
+    o.duration = duration;
+    o.drive = a->acts ? MSYN_DRIVE_ACTIVATIONS : a->excs ? MSYN_DRIVE_EXCITATIONS : MSYN_DRIVE_SYNERGIES;
+    j->rec.n_cols = 1 + 2 * rig.n_dofs + 4 * j->ps.n_muscles;
+    int rc = msyn_simulate(j->model, j->st, &rig, &sig, &o, record, &j->rec, err, sizeof err);
+    if (!rc)
+        return 0;
+    fprintf(stderr, "msyn simulate: %s\n", rc == MSYN_ENOMEM ? "out of memory" : err);
+    return rc == MSYN_EDIVERGED || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
+}
+
+// The recorded rows to --out with their column names; 0 or an exit status.
+static int write_output(sim_job *j)
+{
+    char err[512];
+    recorder *rec = &j->rec;
+    char **names = malloc(sizeof(char *) * (size_t)rec->n_cols);
+    char *store = malloc((size_t)rec->n_cols * 64);
+    int k = 0, rc = names && store ? 0 : msyn_fail(err, sizeof err, MSYN_ENOMEM, "out of memory");
+    if (!rc) {
         names[k++] = "time_s";
         for (int d = 0; d < 3; d++)
             snprintf(names[k] = store + 64 * k, 64, "%s_deg", msyn_arm_dof_names[d]), k++;
         for (int d = 0; d < 3; d++)
             snprintf(names[k] = store + 64 * k, 64, "%s_rate_dps", msyn_arm_dof_names[d]), k++;
         static const char *const what[4] = {"activation", "force_N", "fiber_length_m", "torque_Nm"};
-        for (int i = 0; i < ps.n_muscles; i++)
+        for (int i = 0; i < j->ps.n_muscles; i++)
             for (int w = 0; w < 4; w++)
-                snprintf(names[k] = store + 64 * k, 64, "%s_%s", ps.names[i], what[w]), k++;
-        msyn_table t;
-        rc = msyn_table_init(&t, 0, rec.n_cols, (const char *const *)names, NULL, NULL);
-        free(names);
-        free(store);
-        if (!rc) {
-            free(t.data);
-            t.data = rec.data, t.n_rows = rec.rows;
-            rec.data = NULL;
-            rc = msyn_table_write(out, &t, 10, err, sizeof err);
-            msyn_table_free(&t);
-        }
-        if (rc) {
+                snprintf(names[k] = store + 64 * k, 64, "%s_%s", j->ps.names[i], what[w]), k++;
+    }
+    msyn_table t;
+    if (!rc)
+        rc = msyn_table_init(&t, 0, rec->n_cols, (const char *const *)names, NULL, NULL);
+    free(names), free(store);
+    if (!rc) {
+        free(t.data);
+        t.data = rec->data, t.n_rows = rec->rows;
+        rec->data = NULL;
+        rc = msyn_table_write(j->a.out, &t, 10, err, sizeof err);
+        msyn_table_free(&t);
+    }
+    if (rc) {
+        fprintf(stderr, "msyn simulate: %s\n", err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    return 0;
+}
+
+// Parse, load, build, simulate, write; the exit status.
+static int simulate_main(sim_job *j, int argc, char **argv)
+{
+    int status = parse_args(&j->a, argc, argv);
+    if (status >= 0)
+        return status;
+    char err[512];
+    if (j->a.params) {
+        if (msyn_param_set_read(j->a.params, &j->ps, err, sizeof err)) {
             fprintf(stderr, "msyn simulate: %s\n", err);
-            status = MSYN_EXIT_INTERNAL;
-            goto sim_done;
+            return MSYN_EXIT_BAD_INPUT;
         }
-        status = MSYN_EXIT_OK;
-    }
-sim_done:
-    free(rec.data);
-    free(times);
-    msyn_state_destroy(st);
-    msyn_model_destroy(model);
-    if (skeleton) {
-        msyn_skeleton_destroy(sr.sk);
-        msyn_kinematics_free(&sr.kin);
-        free(sr.q), free(sr.qd);
     } else {
-        msyn_bench_arm_destroy(&arm);
+        msyn_arm_param_defaults(&j->ps);
     }
-done:
-    free(values);
-    free(W);
-    msyn_table_free(&in);
-    msyn_table_free(&wt);
+    if ((status = load_inputs(j)))
+        return status;
+    j->skeleton = !strcmp(j->a.model_name, "skeleton");
+    double duration = j->a.duration >= 0 ? j->a.duration : j->times[j->in.n_rows - 1];
+    if ((status = make_rig(j, duration)) || (status = make_model(j)))
+        return status;
+    set_start(j);
+    if ((status = run(j, duration)) || (status = write_output(j)))
+        return status;
+    return MSYN_EXIT_OK;
+}
+
+int msyn_cmd_simulate(int argc, char **argv)
+{
+    sim_job *j = calloc(1, sizeof *j);
+    if (!j) {
+        fprintf(stderr, "msyn simulate: out of memory\n");
+        return MSYN_EXIT_INTERNAL;
+    }
+    j->a.dt = 0.001, j->a.duration = -1, j->a.rate = 100;
+    int status = simulate_main(j, argc, argv);
+    free_job(j);
+    free(j);
     return status;
 }
