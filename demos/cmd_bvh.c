@@ -46,10 +46,15 @@ static int write_columns(const char *path, const msyn_trajectory *tr, const int 
     return rc;
 }
 
-int msyn_cmd_bvh(int argc, char **argv)
+// The command line.
+typedef struct bvh_args {
+    const char *out, *dofs, *in;
+    double from, to, rate;
+} bvh_args;
+
+// The options into a; -1 to go on, else the exit status.
+static int parse_args(bvh_args *a, int argc, char **argv)
 {
-    const char *out = NULL, *dofs = NULL, *in = NULL;
-    double from = 0, to = -1, rate = 0;
     static const struct option opts[] = {{"out", required_argument, 0, 'o'},
                                          {"from", required_argument, 0, 'f'},
                                          {"to", required_argument, 0, 't'},
@@ -59,108 +64,119 @@ int msyn_cmd_bvh(int argc, char **argv)
                                          {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "o:f:t:r:d:h", opts, NULL)) != -1;) {
+        int bad = 0;
         if (c == 'o')
-            out = optarg;
+            a->out = optarg;
         else if (c == 'd')
-            dofs = optarg;
-        else if (c == 'f') {
-            if (msyn_cli_double("bvh", "from", optarg, &from))
-                return MSYN_EXIT_BAD_INPUT;
-        } else if (c == 't') {
-            if (msyn_cli_double("bvh", "to", optarg, &to))
-                return MSYN_EXIT_BAD_INPUT;
-        } else if (c == 'r') {
-            if (msyn_cli_double("bvh", "rate", optarg, &rate))
-                return MSYN_EXIT_BAD_INPUT;
-        } else if (c == 'h')
+            a->dofs = optarg;
+        else if (c == 'f')
+            bad = msyn_cli_double("bvh", "from", optarg, &a->from);
+        else if (c == 't')
+            bad = msyn_cli_double("bvh", "to", optarg, &a->to);
+        else if (c == 'r')
+            bad = msyn_cli_double("bvh", "rate", optarg, &a->rate);
+        else if (c == 'h')
             return help(stdout), MSYN_EXIT_OK;
         else
             return help(stderr), MSYN_EXIT_BAD_INPUT;
+        if (bad)
+            return MSYN_EXIT_BAD_INPUT;
     }
     if (optind < argc)
-        in = argv[optind++];
-    if (!in || optind < argc || !out) {
+        a->in = argv[optind++];
+    if (!a->in || optind < argc || !a->out) {
         fprintf(stderr, "msyn bvh: %s\n",
-                !in ? "missing FILE.bvh" : !out ? "missing --out FILE.csv" : "unexpected argument");
+                !a->in ? "missing FILE.bvh" : !a->out ? "missing --out FILE.csv" : "unexpected argument");
         help(stderr);
         return MSYN_EXIT_BAD_INPUT;
     }
+    return -1;
+}
+
+// The flexion angles to --out and, with --dofs, every DOF; 0 or a negative code with a message.
+static int write_outputs(const bvh_args *a, const msyn_mocap *m, const msyn_trajectory *tr, char *err,
+                         size_t n)
+{
+    static const char *const names[] = {"time_s", "shoulder_flexion_deg", "elbow_flexion_deg",
+                                        "wrist_flexion_deg"};
+    msyn_body_spec specs[MSYN_SKEL_BODIES];
+    int rc = msyn_skeleton_table(&m->dims, 72, specs, err, n);
+    if (rc)
+        return rc;
+    // DOF indices of the flexion hinges, by name from a scratch skeleton's naming rule.
+    int cols[4] = {-1, -1, -1, -1};
+    int d = 6;
+    for (int b = 1; b < MSYN_SKEL_BODIES; b++)
+        for (int h = 0; specs[b].joint == MSYN_JOINT_HINGES && h < specs[b].n_hinges; h++, d++) {
+            char nm[2 * MSYN_SK_NAME];
+            snprintf(nm, sizeof nm, "%s_%s", specs[b].joint_name, specs[b].dof_name[h]);
+            for (int k = 0; k < 3; k++)
+                if (!strcmp(nm, msyn_skeleton_flexion_dofs[k]))
+                    cols[1 + k] = d;
+        }
+    if ((rc = write_columns(a->out, tr, cols, names, 4, err, n)) || !a->dofs)
+        return rc;
+    int dc[1 + MSYN_SKEL_DOF];
+    char nbuf[1 + MSYN_SKEL_DOF][2 * MSYN_SK_NAME + 8];
+    const char *dn[1 + MSYN_SKEL_DOF];
+    static const char *const root[6] = {"root_tx_m", "root_ty_m", "root_tz_m",
+                                        "root_yaw_deg", "root_pitch_deg", "root_roll_deg"};
+    dc[0] = -1, dn[0] = "time_s";
+    int k = 1;
+    for (int r = 0; r < 6; r++, k++)
+        dc[k] = r, dn[k] = root[r];
+    for (int b = 1; b < MSYN_SKEL_BODIES; b++)
+        for (int h = 0; specs[b].joint == MSYN_JOINT_HINGES && h < specs[b].n_hinges; h++, k++) {
+            snprintf(nbuf[k], sizeof nbuf[k], "%s_%s_deg", specs[b].joint_name, specs[b].dof_name[h]);
+            dc[k] = k - 1, dn[k] = nbuf[k];
+        }
+    return write_columns(a->dofs, tr, dc, dn, k, err, n);
+}
+
+// The BVH's fit and trajectory, then the files; an exit status.
+static int convert(bvh_args *a, const msyn_bvh *bvh)
+{
     char err[512];
-    msyn_bvh bvh;
-    if (msyn_bvh_read(in, &bvh, err, sizeof err)) {
-        fprintf(stderr, "msyn bvh: %s\n", err);
-        return MSYN_EXIT_BAD_INPUT;
-    }
     msyn_mocap m;
     msyn_trajectory tr = {0};
     int status = MSYN_EXIT_BAD_INPUT;
-    if (msyn_mocap_init(&m, &bvh, &msyn_cmu_map, err, sizeof err)) {
-        fprintf(stderr, "msyn bvh: %s: %s\n", in, err);
-        goto done;
+    if (msyn_mocap_init(&m, bvh, &msyn_cmu_map, err, sizeof err)) {
+        fprintf(stderr, "msyn bvh: %s: %s\n", a->in, err);
+        return status;
     }
-    if (rate == 0)
-        rate = 1.0 / bvh.frame_time;
-    if (from < 0 || (to >= 0 && to <= from) || rate < 0) {
+    if (a->rate == 0)
+        a->rate = 1.0 / bvh->frame_time;
+    if (a->from < 0 || (a->to >= 0 && a->to <= a->from) || a->rate < 0) {
         fprintf(stderr, "msyn bvh: --from/--to/--rate: need 0 <= from < to and rate > 0\n");
-        goto done;
+    } else if (msyn_mocap_trajectory(&m, a->from, a->to, a->rate, &tr, err, sizeof err)) {
+        fprintf(stderr, "msyn bvh: %s: %s\n", a->in, err);
+    } else if (write_outputs(a, &m, &tr, err, sizeof err)) {
+        fprintf(stderr, "msyn bvh: %s\n", err);
+        status = MSYN_EXIT_INTERNAL;
+    } else {
+        printf("%s: %d frames at %.1f Hz -> %d rows at %.1f Hz (%.3f..%.3f s); subject %.3f m\n",
+               a->in, bvh->n_frames, 1.0 / bvh->frame_time, tr.n, a->rate, tr.t0,
+               tr.t0 + (tr.n - 1) * tr.dt, msyn_skeleton_dims_stature(&m.dims));
+        printf("wrote %s%s%s\n", a->out, a->dofs ? " and " : "", a->dofs ? a->dofs : "");
+        status = MSYN_EXIT_OK;
     }
-    if (msyn_mocap_trajectory(&m, from, to, rate, &tr, err, sizeof err)) {
-        fprintf(stderr, "msyn bvh: %s: %s\n", in, err);
-        goto done;
-    }
-    status = MSYN_EXIT_INTERNAL;
-    {
-        static const char *const names[] = {"time_s", "shoulder_flexion_deg", "elbow_flexion_deg",
-                                            "wrist_flexion_deg"};
-        msyn_body_spec specs[MSYN_SKEL_BODIES];
-        if (msyn_skeleton_table(&m.dims, 72, specs, err, sizeof err)) {
-            fprintf(stderr, "msyn bvh: %s\n", err);
-            goto done;
-        }
-        // DOF indices of the flexion hinges, by name from a scratch skeleton's naming rule.
-        int cols[4] = {-1, -1, -1, -1};
-        int d = 6;
-        for (int b = 1; b < MSYN_SKEL_BODIES; b++)
-            for (int h = 0; specs[b].joint == MSYN_JOINT_HINGES && h < specs[b].n_hinges; h++, d++) {
-                char nm[2 * MSYN_SK_NAME];
-                snprintf(nm, sizeof nm, "%s_%s", specs[b].joint_name, specs[b].dof_name[h]);
-                for (int k = 0; k < 3; k++)
-                    if (!strcmp(nm, msyn_skeleton_flexion_dofs[k]))
-                        cols[1 + k] = d;
-            }
-        if (write_columns(out, &tr, cols, names, 4, err, sizeof err)) {
-            fprintf(stderr, "msyn bvh: %s\n", err);
-            goto done;
-        }
-        if (dofs) {
-            int dc[1 + MSYN_SKEL_DOF];
-            char nbuf[1 + MSYN_SKEL_DOF][2 * MSYN_SK_NAME + 8];
-            const char *dn[1 + MSYN_SKEL_DOF];
-            static const char *const root[6] = {"root_tx_m", "root_ty_m", "root_tz_m",
-                                                "root_yaw_deg", "root_pitch_deg", "root_roll_deg"};
-            dc[0] = -1, dn[0] = "time_s";
-            int k = 1;
-            for (int r = 0; r < 6; r++, k++)
-                dc[k] = r, dn[k] = root[r];
-            for (int b = 1; b < MSYN_SKEL_BODIES; b++)
-                for (int h = 0; specs[b].joint == MSYN_JOINT_HINGES && h < specs[b].n_hinges; h++, k++) {
-                    snprintf(nbuf[k], sizeof nbuf[k], "%s_%s_deg", specs[b].joint_name,
-                             specs[b].dof_name[h]);
-                    dc[k] = k - 1, dn[k] = nbuf[k];
-                }
-            if (write_columns(dofs, &tr, dc, dn, k, err, sizeof err)) {
-                fprintf(stderr, "msyn bvh: %s\n", err);
-                goto done;
-            }
-        }
-    }
-    printf("%s: %d frames at %.1f Hz -> %d rows at %.1f Hz (%.3f..%.3f s); subject %.3f m\n", in,
-           bvh.n_frames, 1.0 / bvh.frame_time, tr.n, rate, tr.t0, tr.t0 + (tr.n - 1) * tr.dt,
-           msyn_skeleton_dims_stature(&m.dims));
-    printf("wrote %s%s%s\n", out, dofs ? " and " : "", dofs ? dofs : "");
-    status = MSYN_EXIT_OK;
-done:
     msyn_trajectory_free(&tr);
+    return status;
+}
+
+int msyn_cmd_bvh(int argc, char **argv)
+{
+    bvh_args a = {.to = -1};
+    int status = parse_args(&a, argc, argv);
+    if (status >= 0)
+        return status;
+    char err[512];
+    msyn_bvh bvh;
+    if (msyn_bvh_read(a.in, &bvh, err, sizeof err)) {
+        fprintf(stderr, "msyn bvh: %s\n", err);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    status = convert(&a, &bvh);
     msyn_bvh_free(&bvh);
     return status;
 }
