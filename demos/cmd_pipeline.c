@@ -59,12 +59,68 @@ static void help(FILE *fp)
             "  --report FILE.json  the report elsewhere\n");
 }
 
-int msyn_cmd_pipeline(int argc, char **argv)
+enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES };
+
+// Options set after all are read: --dof-weights and --passes override what --adapt set.
+typedef struct late_options {
+    const char *weights;
+    int passes;
+} late_options;
+
+// The options that take a number or a name; 0 or an exit status.
+static int parse_value(msyn_job *job, late_options *late, int c, const char *arg)
 {
-    msyn_job job = msyn_default_job("pipeline");
-    enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES };
-    const char *weights = NULL;
-    int passes = 0;
+    long v;
+    switch (c) {
+    case O_WEIGHTS:
+        if (strcmp(arg, "balanced") && strcmp(arg, "equal")) {
+            fprintf(stderr, "msyn pipeline: --dof-weights: '%s' is not balanced or equal\n", arg);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        late->weights = arg;
+        return 0;
+    case 'f': return msyn_cli_double("pipeline", "from", arg, &job->from) ? MSYN_EXIT_BAD_INPUT : 0;
+    case 'T': return msyn_cli_double("pipeline", "to", arg, &job->to) ? MSYN_EXIT_BAD_INPUT : 0;
+    case O_DT:
+        if (msyn_cli_double("pipeline", "dt", arg, &job->dt))
+            return MSYN_EXIT_BAD_INPUT;
+        if (!(job->dt > 0.0 && job->dt <= 0.01)) {
+            fprintf(stderr, "msyn pipeline: --dt: %g s is not in (0, 0.01]\n", job->dt);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        return 0;
+    case O_PASSES:
+        if (msyn_cli_int("pipeline", "passes", arg, 1, MSYN_PIPELINE_MAX_PASSES, &v))
+            return MSYN_EXIT_BAD_INPUT;
+        late->passes = (int)v;
+        return 0;
+    case O_COUNT:
+        if (msyn_cli_int("pipeline", "synergy-count", arg, 1, 32, &v))
+            return MSYN_EXIT_BAD_INPUT;
+        job->n_synergies = (int)v;
+        return 0;
+    case 'm':
+        if (!strcmp(arg, "joint"))
+            job->options.calibrate.mode = MSYN_CALIBRATE_JOINT;
+        else if (!strcmp(arg, "per-dof"))
+            job->options.calibrate.mode = MSYN_CALIBRATE_PER_DOF;
+        else {
+            fprintf(stderr, "msyn pipeline: --mode: '%s' is not joint or per-dof\n", arg);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        return 0;
+    default: // O_ADAPT
+        if (msyn_job_set_adapt(job, arg)) {
+            fprintf(stderr, "msyn pipeline: --adapt: '%s' is not penalised, dynamics or paper\n", arg);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        return 0;
+    }
+}
+
+// The options into job; -1 to go on, else the exit status.
+static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
+{
     static const struct option opts[] = {
         {"target", required_argument, 0, 't'},     {"emg", required_argument, 0, 'e'},
         {"channels", required_argument, 0, O_CHANNELS}, {"synergies", required_argument, 0, 'w'},
@@ -79,101 +135,71 @@ int msyn_cmd_pipeline(int argc, char **argv)
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
-    long v;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        int status = 0;
         switch (c) {
-        case 't': job.target = optarg; break;
-        case 'e': job.emg = optarg; break;
-        case O_CHANNELS: job.channels = optarg; break;
-        case 'w': job.synergies = optarg; break;
-        case 'c': job.coeffs = optarg; break;
-        case 'k': job.kinematics = optarg; break;
-        case 'b': job.bvh = optarg; break;
-        case 'p': job.params = optarg; break;
-        case 'o': job.out = optarg; break;
-        case 'r': job.report = optarg; break;
-        case O_HOLD: job.hold_arm = 1; break;
-        case O_WEIGHTS:
-            if (strcmp(optarg, "balanced") && strcmp(optarg, "equal")) {
-                fprintf(stderr, "msyn pipeline: --dof-weights: '%s' is not balanced or equal\n",
-                        optarg);
-                return MSYN_EXIT_BAD_INPUT;
-            }
-            weights = optarg;
-            break;
-        case 'f':
-            if (msyn_cli_double("pipeline", "from", optarg, &job.from))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'T':
-            if (msyn_cli_double("pipeline", "to", optarg, &job.to))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case O_DT:
-            if (msyn_cli_double("pipeline", "dt", optarg, &job.dt))
-                return MSYN_EXIT_BAD_INPUT;
-            if (!(job.dt > 0.0 && job.dt <= 0.01)) {
-                fprintf(stderr, "msyn pipeline: --dt: %g s is not in (0, 0.01]\n", job.dt);
-                return MSYN_EXIT_BAD_INPUT;
-            }
-            break;
-        case O_PASSES:
-            if (msyn_cli_int("pipeline", "passes", optarg, 1, MSYN_PIPELINE_MAX_PASSES, &v))
-                return MSYN_EXIT_BAD_INPUT;
-            passes = (int)v;
-            break;
-        case O_COUNT:
-            if (msyn_cli_int("pipeline", "synergy-count", optarg, 1, 32, &v))
-                return MSYN_EXIT_BAD_INPUT;
-            job.n_synergies = (int)v;
-            break;
-        case 'm':
-            if (!strcmp(optarg, "joint"))
-                job.options.calibrate.mode = MSYN_CALIBRATE_JOINT;
-            else if (!strcmp(optarg, "per-dof"))
-                job.options.calibrate.mode = MSYN_CALIBRATE_PER_DOF;
-
-            else {
-                fprintf(stderr, "msyn pipeline: --mode: '%s' is not joint or per-dof\n", optarg);
-                return MSYN_EXIT_BAD_INPUT;
-            }
-            break;
+        case 't': job->target = optarg; break;
+        case 'e': job->emg = optarg; break;
+        case O_CHANNELS: job->channels = optarg; break;
+        case 'w': job->synergies = optarg; break;
+        case 'c': job->coeffs = optarg; break;
+        case 'k': job->kinematics = optarg; break;
+        case 'b': job->bvh = optarg; break;
+        case 'p': job->params = optarg; break;
+        case 'o': job->out = optarg; break;
+        case 'r': job->report = optarg; break;
+        case O_HOLD: job->hold_arm = 1; break;
+        case O_WEIGHTS: case 'f': case 'T': case O_DT: case O_PASSES: case O_COUNT: case 'm':
         case O_ADAPT:
-            if (msyn_job_set_adapt(&job, optarg)) {
-                fprintf(stderr, "msyn pipeline: --adapt: '%s' is not penalised, dynamics or paper\n",
-                        optarg);
-                return MSYN_EXIT_BAD_INPUT;
-            }
+            status = parse_value(job, late, c, optarg);
             break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
         default: help(stderr); return MSYN_EXIT_BAD_INPUT;
         }
+        if (status)
+            return status;
     }
+    return -1;
+}
+
+// The options that go together; 0 or an exit status.
+static int check_args(const msyn_job *job, int argc, char **argv)
+{
     const char *bad = NULL;
     if (optind < argc)
         bad = "unexpected argument";
-    else if (!job.target)
+    else if (!job->target)
         bad = "--target is required";
-    else if (!job.out)
+    else if (!job->out)
         bad = "--out is required";
-    else if (!!job.emg + !!(job.synergies || job.coeffs) != 1)
+    else if (!!job->emg + !!(job->synergies || job->coeffs) != 1)
         bad = "give --emg, or --synergies with --coeffs";
-    else if (!!job.synergies != !!job.coeffs)
+    else if (!!job->synergies != !!job->coeffs)
         bad = "--synergies and --coeffs go together";
-    else if (job.kinematics && job.bvh)
+    else if (job->kinematics && job->bvh)
         bad = "give --kinematics or --bvh, not both";
-    else if (job.channels && !job.emg)
+    else if (job->channels && !job->emg)
         bad = "--channels maps EMG channels: it needs --emg";
-    else if (job.to >= 0 && !(job.to > job.from))
+    else if (job->to >= 0 && !(job->to > job->from))
         bad = "--to must be after --from";
-    if (bad) {
+    if (bad)
         fprintf(stderr, "msyn pipeline: %s%s%s\n", bad, optind < argc ? ": " : "",
                 optind < argc ? argv[optind] : "");
-        return MSYN_EXIT_BAD_INPUT;
-    }
-    if (weights) // after --adapt, which sets the paper's equal weights and one pass
-        job.options.balance_dofs = !strcmp(weights, "balanced");
-    if (passes)
-        job.options.passes = passes;
+    return bad ? MSYN_EXIT_BAD_INPUT : 0;
+}
+
+int msyn_cmd_pipeline(int argc, char **argv)
+{
+    msyn_job job = msyn_default_job("pipeline");
+    late_options late = {0};
+    int status = parse_args(&job, &late, argc, argv);
+    if (status >= 0)
+        return status;
+    if ((status = check_args(&job, argc, argv)))
+        return status;
+    if (late.weights) // after --adapt, which sets the paper's equal weights and one pass
+        job.options.balance_dofs = !strcmp(late.weights, "balanced");
+    if (late.passes)
+        job.options.passes = late.passes;
     return msyn_job_run(&job);
 }

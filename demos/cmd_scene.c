@@ -25,10 +25,9 @@ static void help(FILE *fp)
             "  --boxes N      boxes in the stack, 0..16 (default 6)\n");
 }
 
-int msyn_cmd_scene(int argc, char **argv)
+// The options into d and *out; -1 to go on, else the exit status.
+static int parse_args(msyn_scene_job_def *d, const char **out, int argc, char **argv)
 {
-    msyn_scene_job_def d = msyn_default_scene_job_def();
-    const char *out = NULL;
     static const struct option opts[] = {
         {"duration", required_argument, 0, 'd'}, {"friction", required_argument, 0, 'f'},
         {"boxes", required_argument, 0, 'b'},    {"period", required_argument, 0, 'p'},
@@ -37,45 +36,75 @@ int msyn_cmd_scene(int argc, char **argv)
     optind = 1;
     long nb;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        int bad = 0;
         switch (c) {
-        case 'd':
-            if (msyn_cli_double("scene", "duration", optarg, &d.duration))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'f':
-            if (msyn_cli_double("scene", "friction", optarg, &d.friction))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'p':
-            if (msyn_cli_double("scene", "period", optarg, &d.period))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
-        case 'u':
-            if (msyn_cli_double("scene", "push", optarg, &d.push))
-                return MSYN_EXIT_BAD_INPUT;
-            break;
+        case 'd': bad = msyn_cli_double("scene", "duration", optarg, &d->duration); break;
+        case 'f': bad = msyn_cli_double("scene", "friction", optarg, &d->friction); break;
+        case 'p': bad = msyn_cli_double("scene", "period", optarg, &d->period); break;
+        case 'u': bad = msyn_cli_double("scene", "push", optarg, &d->push); break;
         case 'b':
-            if (msyn_cli_int("scene", "boxes", optarg, 0, MSYN_SCENE_MAX_BOXES, &nb))
-                return MSYN_EXIT_BAD_INPUT;
-            d.scene.n_boxes = (int)nb;
+            if (!(bad = msyn_cli_int("scene", "boxes", optarg, 0, MSYN_SCENE_MAX_BOXES, &nb)))
+                d->scene.n_boxes = (int)nb;
             break;
-        case 'o': out = optarg; break;
+        case 'o': *out = optarg; break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
         default: help(stderr); return MSYN_EXIT_BAD_INPUT;
         }
+        if (bad)
+            return MSYN_EXIT_BAD_INPUT;
     }
-    if (!out || optind < argc) {
-        fprintf(stderr, "msyn scene: %s\n", out ? "unexpected argument" : "--out DIR is required");
+    if (!*out || optind < argc) {
+        fprintf(stderr, "msyn scene: %s\n", *out ? "unexpected argument" : "--out DIR is required");
         return MSYN_EXIT_BAD_INPUT;
     }
-    if (!(d.duration >= 0 && d.duration <= 600)) {
+    if (!(d->duration >= 0 && d->duration <= 600)) {
         fprintf(stderr, "msyn scene: --duration must be in [0, 600] s\n");
         return MSYN_EXIT_BAD_INPUT;
     }
-    if (!(d.friction >= 0) || !(d.period > 0) || !(d.push >= 0)) {
+    if (!(d->friction >= 0) || !(d->period > 0) || !(d->push >= 0)) {
         fprintf(stderr, "msyn scene: --friction and --push must be >= 0, --period > 0\n");
         return MSYN_EXIT_BAD_INPUT;
     }
+    return -1;
+}
+
+// DIR/scene.csv and DIR/scene.json; 0 or a negative code with a message.
+static int write_outputs(const msyn_scene_job_def *d, const msyn_scene_job_result *r,
+                         const char *out, char *err, size_t n)
+{
+    char path[4096];
+    msyn_table t;
+    int rc = msyn_table_init(&t, r->n_rows, MSYN_SCENE_LOG_COLS, msyn_scene_log_names, NULL, NULL);
+    if (!rc) {
+        for (size_t i = 0; i < (size_t)r->n_rows * MSYN_SCENE_LOG_COLS; i++)
+            t.data[i] = r->log[i];
+        rc = msyn_table_write(msyn_cli_path(path, sizeof path, out, "scene.csv"), &t, 8, err, n);
+        msyn_table_free(&t);
+    }
+    if (rc)
+        return rc;
+    json_object *o = json_object_new_object();
+    json_object_object_add(o, "duration_s", json_object_new_double(d->duration));
+    json_object_object_add(o, "arm_box_contacts", json_object_new_int64(r->arm_box_contacts));
+    json_object_object_add(o, "arm_pendulum_contacts", json_object_new_int64(r->arm_pendulum_contacts));
+    json_object_object_add(o, "steps_with_arm_contact", json_object_new_int(r->steps_with_arm_contact));
+    json_object_object_add(o, "energy0_J", json_object_new_double(r->energy0));
+    json_object_object_add(o, "max_energy_excess_J", json_object_new_double(r->max_excess_J));
+    json_object_object_add(o, "min_activation", json_object_new_double(r->min_activation));
+    json_object_object_add(o, "max_activation", json_object_new_double(r->max_activation));
+    json_object_object_add(o, "max_force_N", json_object_new_double(r->max_force_N));
+    rc = msyn_json_write_file(msyn_cli_path(path, sizeof path, out, "scene.json"), o, err, n);
+    json_object_put(o);
+    return rc;
+}
+
+int msyn_cmd_scene(int argc, char **argv)
+{
+    msyn_scene_job_def d = msyn_default_scene_job_def();
+    const char *out = NULL;
+    int status = parse_args(&d, &out, argc, argv);
+    if (status >= 0)
+        return status;
     char err[512];
     msyn_scene_job_result r;
     int rc = msyn_scene_job_run(&d, &r, err, sizeof err);
@@ -87,33 +116,7 @@ int msyn_cmd_scene(int argc, char **argv)
         msyn_scene_job_free(&r);
         return MSYN_EXIT_BAD_INPUT;
     }
-    char path[4096];
-    msyn_table t;
-    rc = msyn_table_init(&t, r.n_rows, MSYN_SCENE_LOG_COLS, msyn_scene_log_names, NULL, NULL);
-    if (!rc) {
-        for (size_t i = 0; i < (size_t)r.n_rows * MSYN_SCENE_LOG_COLS; i++)
-            t.data[i] = r.log[i];
-        rc = msyn_table_write(msyn_cli_path(path, sizeof path, out, "scene.csv"), &t, 8, err,
-                              sizeof err);
-        msyn_table_free(&t);
-    }
-    if (!rc) {
-        json_object *o = json_object_new_object();
-        json_object_object_add(o, "duration_s", json_object_new_double(d.duration));
-        json_object_object_add(o, "arm_box_contacts", json_object_new_int64(r.arm_box_contacts));
-        json_object_object_add(o, "arm_pendulum_contacts",
-                               json_object_new_int64(r.arm_pendulum_contacts));
-        json_object_object_add(o, "steps_with_arm_contact",
-                               json_object_new_int(r.steps_with_arm_contact));
-        json_object_object_add(o, "energy0_J", json_object_new_double(r.energy0));
-        json_object_object_add(o, "max_energy_excess_J", json_object_new_double(r.max_excess_J));
-        json_object_object_add(o, "min_activation", json_object_new_double(r.min_activation));
-        json_object_object_add(o, "max_activation", json_object_new_double(r.max_activation));
-        json_object_object_add(o, "max_force_N", json_object_new_double(r.max_force_N));
-        rc = msyn_json_write_file(msyn_cli_path(path, sizeof path, out, "scene.json"), o, err,
-                                  sizeof err);
-        json_object_put(o);
-    }
+    rc = write_outputs(&d, &r, out, err, sizeof err);
     if (rc)
         fprintf(stderr, "msyn scene: %s\n", err);
     else
