@@ -51,7 +51,7 @@ int msyn_cmd_demo(int argc, char **argv)
         fprintf(stderr, "msyn demo: unexpected argument '%s'\n", argv[optind]);
         return MSYN_EXIT_BAD_INPUT;
     }
-    static char target[4200], emg[4200], kin[4200], truth[4200];
+    char target[4200], emg[4200], kin[4200], truth[4200];
     job.target = msyn_cli_path(target, sizeof target, data, "target.csv");
     job.emg = msyn_cli_path(emg, sizeof emg, data, "emg.csv");
     job.kinematics = msyn_cli_path(kin, sizeof kin, data, "kinematics.csv");

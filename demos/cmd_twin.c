@@ -57,6 +57,27 @@ static int figure(const msyn_twin *tw, const char *dir)
     return rc;
 }
 
+// Make the twin and write its files and figure; an exit status.
+static int make_and_write(const msyn_twin_def *def, msyn_twin *tw, const char *out)
+{
+    char err[512];
+    int rc = msyn_twin_make(def, tw, err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "msyn twin: %s\n", err);
+        return rc == MSYN_EIO || rc == MSYN_EPARSE || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT
+                                                                         : MSYN_EXIT_INTERNAL;
+    }
+    if (msyn_cli_mkdir("twin", out) || (rc = msyn_twin_write(tw, out, err, sizeof err)) != 0 ||
+        figure(tw, out)) {
+        if (rc)
+            fprintf(stderr, "msyn twin: %s\n", err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    printf("twin seed %llu: %d throws, %d EMG samples x %d channels, %d target samples; wrote %s\n",
+           (unsigned long long)def->seed, tw->n_throws, tw->n_emg, MSYN_TWIN_MUSCLES, tw->n_target, out);
+    return MSYN_EXIT_OK;
+}
+
 int msyn_cmd_twin(int argc, char **argv)
 {
     msyn_twin_def def = msyn_default_twin_def();
@@ -102,24 +123,13 @@ int msyn_cmd_twin(int argc, char **argv)
         fprintf(stderr, "msyn twin: --duration %g s is outside [0.5, 5]\n", def.duration);
         return MSYN_EXIT_BAD_INPUT;
     }
-    static msyn_twin tw;
-    char err[512];
-    int rc = msyn_twin_make(&def, &tw, err, sizeof err);
-    if (rc) {
-        fprintf(stderr, "msyn twin: %s\n", err);
-        msyn_twin_free(&tw);
-        return rc == MSYN_EIO || rc == MSYN_EPARSE || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT
-                                                                         : MSYN_EXIT_INTERNAL;
-    }
-    if (msyn_cli_mkdir("twin", out) || (rc = msyn_twin_write(&tw, out, err, sizeof err)) != 0 ||
-        figure(&tw, out)) {
-        if (rc)
-            fprintf(stderr, "msyn twin: %s\n", err);
-        msyn_twin_free(&tw);
+    msyn_twin *tw = calloc(1, sizeof *tw); // large
+    if (!tw) {
+        fprintf(stderr, "msyn twin: out of memory\n");
         return MSYN_EXIT_INTERNAL;
     }
-    printf("twin seed %llu: %d throws, %d EMG samples x %d channels, %d target samples; wrote %s\n",
-           (unsigned long long)def.seed, tw.n_throws, tw.n_emg, MSYN_TWIN_MUSCLES, tw.n_target, out);
-    msyn_twin_free(&tw);
-    return MSYN_EXIT_OK;
+    int status = make_and_write(&def, tw, out);
+    msyn_twin_free(tw);
+    free(tw);
+    return status;
 }
