@@ -1,7 +1,8 @@
 // msyn throw: the twin's throw with a ball on the skeleton, released once; a
 // throw adapted to a 2 m target lands within 10 cm; so does a 4 m throw of the
 // model the pipeline calibrated (its W.csv, C_adapted.csv, parameters); bad
-// input exits 2 and writes nothing.
+// input exits 2 and writes nothing; two library throws at once, the fit's
+// options and checks.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -18,7 +19,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "arm_muscles.h"
 #include "param_file.h"
+#include "skeleton_table.h"
 #include "test_cli.h"
 #include "twin_throw.h"
 #include "throw_frames.h"
@@ -88,6 +91,54 @@ static void recorded_throw_releases_once(void **s)
     assert_true(hypot(b->release_pos[0] + b->release_vel[0] * T - b->landing_point[0],
                       b->release_pos[1] + b->release_vel[1] * T - b->landing_point[1]) < 0.01);
     msyn_skel_throw_free(&st);
+}
+
+// The library's throws hold all their state: two prepared at once, a throw of
+// one between two of the other leaves them bit-identical; a fit's settings
+// are its options (a one-point grid, one BOBYQA step, no bursts: three
+// throws), checked and named when wrong, as is a bad definition.
+static void two_throws_at_once(void **s)
+{
+    (void)s;
+    msyn_skel_throw *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+    msyn_skel_throw_result *r = calloc(3, sizeof *r);
+    char err[256];
+    assert_int_equal(msyn_skel_throw_init_twin(a, err, sizeof err), 0);
+    assert_int_equal(msyn_skel_throw_init_twin(b, err, sizeof err), 0);
+    msyn_skel_throw_change c = msyn_skel_throw_recorded();
+    c.gain[0] = 1.2;
+    assert_int_equal(msyn_skel_throw_eval(a, NULL, -1.0, 0.0, &r[0]), 0);
+    assert_int_equal(msyn_skel_throw_eval(b, &c, -1.0, 0.0, &r[1]), 0);
+    assert_int_equal(msyn_skel_throw_eval(a, NULL, -1.0, 0.0, &r[2]), 0);
+    assert_memory_equal(&r[0].report, &r[2].report, sizeof r[0].report);
+    assert_true(r[1].report.landing_distance_m != r[0].report.landing_distance_m);
+    assert_int_equal(msyn_skel_throw_eval(a, &c, -1.0, 0.0, &r[2]), 0);
+    assert_memory_equal(&r[1].report, &r[2].report, sizeof r[1].report);
+    msyn_skel_throw_options o = msyn_default_skel_throw_options();
+    o.grid_gains = 1, o.grid_releases = 0, o.scaled_evals = 1, o.scaled_rounds = 1;
+    o.hit_radius = 1e3;
+    assert_int_equal(msyn_skel_throw_fit(b, 2.0, &o, &r[0], err, sizeof err), 0);
+    assert_int_equal(r[0].evaluations, 3);
+    assert_false(r[0].change.bursts);
+    o.landing_scale2 = 0;
+    assert_int_equal(msyn_skel_throw_fit(b, 2.0, &o, &r[0], err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "landing_scale2"));
+    assert_int_equal(msyn_skel_throw_fit(b, -1.0, NULL, &r[0], err, sizeof err), MSYN_EINVAL);
+    msyn_skel_throw_free(a);
+    msyn_skel_throw_free(b);
+    // a definition whose hand is no body of the skeleton
+    msyn_param_set ps;
+    msyn_arm_param_defaults(&ps);
+    double W[MSYN_ARM_MUSCLES], C[3] = {0.1, 0.1, 0.1}, t[3] = {0, 0.01, 0.02}, q[9] = {0};
+    for (int i = 0; i < MSYN_ARM_MUSCLES; i++)
+        W[i] = 1.0;
+    msyn_skel_throw_def d = msyn_character_skel_throw_def();
+    d.skeleton = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+    d.params = &ps, d.W = W, d.n_synergies = 1, d.C = C, d.target_time = t, d.target = q;
+    d.n_target = 3, d.hand = "no_hand";
+    assert_int_equal(msyn_skel_throw_init(a, &d, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "no_hand"));
+    free(a), free(b), free(r);
 }
 
 static void adapted_throw_hits_2m(void **s)
@@ -225,6 +276,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(recorded_throw_releases_once),
+        cmocka_unit_test(two_throws_at_once),
         cmocka_unit_test(adapted_throw_hits_2m),
         cmocka_unit_test(frames_gif),
         cmocka_unit_test(calibrated_model_hits_4_and_7m), // makes $D/demo for bad_input
