@@ -56,6 +56,7 @@ static void add_path(msyn_skel_throw_result *r, const msyn_ball *b, double t)
 
 msyn_skel_throw_change msyn_skel_throw_recorded(void)
 {
+    // the ramp is msyn_default_skel_throw_options()'s, for a caller who sets bursts on it
     msyn_skel_throw_change c = {.bursts = 0, .burst_ramp = 0.01};
     for (int j = 0; j < MSYN_ST_NMAX; j++)
         c.gain[j] = 1.0;
