@@ -52,8 +52,7 @@ int msyn_cmd_demo(int argc, char **argv)
         fprintf(stderr, "msyn demo: unexpected argument '%s'\n", argv[optind]);
         return MSYN_EXIT_BAD_INPUT;
     }
-    static char bundled[4096], target[4200], emg[4200], kin[4200], truth[4200];
-    char err[512];
+    char bundled[4096], target[4200], emg[4200], kin[4200], truth[4200], err[512];
     if (!data && msyn_data_path("twin", bundled, sizeof bundled, err, sizeof err))
         return fprintf(stderr, "msyn demo: %s\n", err), MSYN_EXIT_BAD_INPUT;
     if (!data)

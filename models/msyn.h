@@ -21,6 +21,7 @@ MSYN_END_DECLS
 #include "activation.h"
 #include "activation_filter.h"
 #include "bvh.h"
+#include "c_init.h"
 #include "curve_table.h"
 #include "curves.h"
 #include "data_path.h"
@@ -47,6 +48,7 @@ MSYN_END_DECLS
 #include "pipeline.h"
 #include "scene.h"
 #include "simulation.h"
+#include "skel_throw.h"
 #include "skeleton.h"
 #include "snapshot.h"
 #include "throw_sim.h"
@@ -58,5 +60,6 @@ MSYN_END_DECLS
 #include "cmu_mapping.h"
 #include "skeleton_table.h"
 #include "twin.h"
+#include "twin_throw.h"
 
 #endif

@@ -17,6 +17,7 @@
 #include "rotation.h"
 #include "skel_throw.h"
 #include "twin.h"
+#include "twin_throw.h"
 
 typedef struct fixture {
     msyn_twin tw;
