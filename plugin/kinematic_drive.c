@@ -138,7 +138,7 @@ void msyn_skeleton_drive(msyn_skeleton *sk, double dt)
 int msyn_skeleton_step(msyn_skeleton *sk, double dt, char *err, size_t n)
 {
     msyn_skeleton_drive(sk, dt);
-    dWorldStep(sk->world, dt);
+    msyn_skeleton_world_step(sk, dt);
     for (int i = 0; i < sk->n_nodes; i++) {
         if (sk->node_kin[i])
             continue;

@@ -12,7 +12,7 @@
 // drive even skips posing them (msyn_skeleton_sync does it on demand).
 //
 // Each step: set targets for time t; msyn_skeleton_drive(sk, dt); add muscle
-// torques (msyn_apply); dWorldStep -- or msyn_skeleton_step for the last two.
+// torques (msyn_apply); msyn_skeleton_world_step -- or msyn_skeleton_step for the last two.
 #ifndef MSYN_KINEMATIC_DRIVE_H
 #define MSYN_KINEMATIC_DRIVE_H
 
@@ -32,7 +32,8 @@ void msyn_skeleton_drive(msyn_skeleton *sk, double dt);
 /// Pose every kinematic body at the current targets (needed before reading them
 /// when the skeleton was built with lazy_kinematic).
 void msyn_skeleton_sync(msyn_skeleton *sk);
-/// drive + dWorldStep; MSYN_EDIVERGED with a message naming the body if a state goes non-finite.
+/// drive + msyn_skeleton_world_step (the skeleton's stepper); MSYN_EDIVERGED with a
+/// message naming the body if a state goes non-finite.
 int msyn_skeleton_step(msyn_skeleton *sk, double dt, char *err, size_t err_len);
 
 #endif

@@ -10,9 +10,12 @@ msyn_skeleton_def msyn_default_skeleton_def(void)
 {
     msyn_skeleton_def d;
     memset(&d, 0, sizeof d);
-    d.link_fraction = 0.01;
+    d.link_fraction = 0.02;
+    d.link_inertia_fraction = 0.25;
     d.servo_fmax = dInfinity;
     d.gravity = 9.81;
+    d.stepper = MSYN_STEPPER_STEP;
+    d.quickstep_iterations = 20;
     return d;
 }
 
@@ -23,8 +26,16 @@ static int validate(const msyn_skeleton_def *def, char *err, size_t n)
     if (!(def->link_fraction > 0 && def->link_fraction < 0.5))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: link_fraction %g not in (0, 0.5)",
                          def->link_fraction);
+    if (!(def->link_inertia_fraction > 0 && def->link_inertia_fraction < 0.5))
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: link_inertia_fraction %g not in (0, 0.5)",
+                         def->link_inertia_fraction);
     if (!(def->servo_fmax > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: servo_fmax must be > 0");
+    if (def->stepper != MSYN_STEPPER_STEP && def->stepper != MSYN_STEPPER_QUICKSTEP)
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: stepper %d unknown", (int)def->stepper);
+    if (def->stepper == MSYN_STEPPER_QUICKSTEP && def->quickstep_iterations < 1)
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: quickstep_iterations %d must be >= 1",
+                         def->quickstep_iterations);
     for (int b = 0; b < def->n_bodies; b++) {
         const msyn_body_spec *s = &def->bodies[b];
         if (b == 0 && (s->parent != -1 || s->joint != MSYN_JOINT_FREE))
@@ -134,6 +145,8 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
     memcpy(sk->spec, def->bodies, sizeof *sk->spec * (size_t)nb);
     sk->servo_fmax = def->servo_fmax;
     sk->lazy_kinematic = def->lazy_kinematic && !def->space; // geoms need every pose
+    sk->stepper = def->stepper;
+    sk->quickstep_iterations = def->quickstep_iterations > 0 ? def->quickstep_iterations : 20;
     if (def->world) {
         sk->world = def->world;
     } else {
@@ -153,7 +166,9 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
         double m = s->mass;
         if (s->joint == MSYN_JOINT_HINGES)
             m *= 1 - def->link_fraction * (s->n_hinges - 1); // the links carry the rest
-        double scale = m / s->mass;
+        double scale = 1; // share of the segment's inertia this body keeps
+        if (s->joint == MSYN_JOINT_HINGES)
+            scale -= def->link_inertia_fraction * (s->n_hinges - 1);
         dMass dm;
         dMassSetZero(&dm);
         dMassSetParameters(&dm, m, 0, 0, 0, s->inertia[0] * scale, s->inertia[1] * scale,
@@ -220,10 +235,14 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
             if (h == s->n_hinges - 1) {
                 next = sk->body[b], next_node = b;
             } else {
-                // A link: small sphere-like mass at the joint centre.
-                double m = def->link_fraction * s->mass, r = 0.02;
+                // A link at the joint centre: link_fraction of the segment's mass and
+                // link_inertia_fraction of its principal inertia (the segment keeps the rest),
+                // so QuickStep's Gauss-Seidel sweeps see bodies of comparable inertia.
+                double f = def->link_fraction, fi = def->link_inertia_fraction;
                 dMass dm;
-                dMassSetSphereTotal(&dm, m, r);
+                dMassSetZero(&dm);
+                dMassSetParameters(&dm, f * s->mass, 0, 0, 0, fi * s->inertia[0],
+                                   fi * s->inertia[1], fi * s->inertia[2], 0, 0, 0);
                 next = dBodyCreate(sk->world);
                 dBodySetMass(next, &dm);
                 dBodySetPosition(next, s->joint_pos[0], s->joint_pos[1], s->joint_pos[2]);
@@ -343,6 +362,28 @@ double msyn_skeleton_total_mass(const msyn_skeleton *sk)
         m += dm.mass;
     }
     return m;
+}
+
+int msyn_skeleton_set_stepper(msyn_skeleton *sk, msyn_stepper stepper, int quickstep_iterations)
+{
+    if ((stepper != MSYN_STEPPER_STEP && stepper != MSYN_STEPPER_QUICKSTEP) ||
+        (stepper == MSYN_STEPPER_QUICKSTEP && quickstep_iterations < 1))
+        return MSYN_EINVAL;
+    sk->stepper = stepper;
+    if (quickstep_iterations > 0)
+        sk->quickstep_iterations = quickstep_iterations;
+    return 0;
+}
+
+void msyn_skeleton_world_step(msyn_skeleton *sk, double dt)
+{
+    if (sk->stepper == MSYN_STEPPER_QUICKSTEP) {
+        // set each step: a borrowed world may be stepped by its host with another count
+        dWorldSetQuickStepNumIterations(sk->world, sk->quickstep_iterations);
+        dWorldQuickStep(sk->world, dt);
+    } else {
+        dWorldStep(sk->world, dt);
+    }
 }
 
 static void cross(const double a[3], const double b[3], double c[3])

@@ -7,9 +7,11 @@
 // translation of its joint centre, then yaw z, pitch y, roll x: R = Rz Ry Rx).
 // Anchors and axes are set in the reference pose, so zero angles are the
 // reference pose. World z is up, x forward, y left. Each link body takes
-// link_fraction of its segment's mass (at the joint centre), so the total mass
-// is the table's. node_body (n_nodes: segments, then links) is the body list
-// for msyn_snapshot_create.
+// link_fraction of its segment's mass (at the joint centre) and
+// link_inertia_fraction of its principal inertia, so the total mass and
+// inertia are the table's (links of nearly no inertia make dWorldQuickStep's
+// Gauss-Seidel sweeps diverge: see README, "The skeleton"). node_body
+// (n_nodes: segments, then links) is the body list for msyn_snapshot_create.
 //
 // Each DOF is dynamic or kinematic (plugin/kinematic_drive.h). Bodies whose
 // every DOF up to the root is kinematic become ODE kinematic bodies whose pose
@@ -55,17 +57,26 @@ typedef struct msyn_body_spec {
     double box[3];                     ///< box side lengths (m), box geoms only
 } msyn_body_spec;
 
+/// Which ODE stepper advances the skeleton's world (msyn_skeleton_world_step).
+typedef enum msyn_stepper {
+    MSYN_STEPPER_STEP = 0,     ///< dWorldStep: exact LCP (Dantzig), the default
+    MSYN_STEPPER_QUICKSTEP = 1 ///< dWorldQuickStep: projected Gauss-Seidel, quickstep_iterations sweeps
+} msyn_stepper;
+
 /// What a skeleton is built from.
 typedef struct msyn_skeleton_def {
     const msyn_body_spec *bodies;
     int n_bodies;
     dWorldID world;         ///< host world (borrowed) or 0: the skeleton makes and owns one
     dSpaceID space;         ///< if non-zero, one geom per segment is created in it
-    double link_fraction;   ///< each link body takes this share of its child's mass (0.01)
+    double link_fraction;   ///< each link body takes this share of its child's mass (0.02)
+    double link_inertia_fraction; ///< ... and this share of its principal inertia (0.25)
     double servo_fmax;      ///< torque cap of kinematic servos (N m); dInfinity (default) = exact velocity constraint
     double gravity;         ///< -z, used only for an owned world (9.81)
     int lazy_kinematic;     ///< 1: drive poses only the kinematic bodies jointed to dynamic
                             ///< ones (the rest on msyn_skeleton_sync); 0 (default): all, each step
+    msyn_stepper stepper;   ///< MSYN_STEPPER_STEP (default) or MSYN_STEPPER_QUICKSTEP
+    int quickstep_iterations; ///< Gauss-Seidel sweeps per QuickStep (20, ODE's default), >= 1
 } msyn_skeleton_def;
 
 /// A built skeleton. Fields are read-only for users.
@@ -90,6 +101,8 @@ typedef struct msyn_skeleton {
     double servo_gain;      ///< 1/s; 0 = deadbeat 1/dt
     double servo_fmax;
     int lazy_kinematic;     ///< as in the def
+    msyn_stepper stepper;   ///< as in the def (msyn_skeleton_set_stepper changes it)
+    int quickstep_iterations;
     int *node_boundary;     ///< 1: kinematic node jointed to a dynamic one (always posed);
                             ///< 2: a kinematic ancestor of one; 0: neither
     // Node tree (internal): parent node, incoming DOF (-1 weld/root), reference origin and anchor.
@@ -97,7 +110,8 @@ typedef struct msyn_skeleton {
     double *node_ref, *node_anchor, *node_axis;
 } msyn_skeleton;
 
-/// Defaults: no bodies, own world, link_fraction 0.01, servo_fmax dInfinity, gravity 9.81.
+/// Defaults: no bodies, own world, link_fraction 0.02, link_inertia_fraction 0.25,
+/// servo_fmax dInfinity, gravity 9.81, dWorldStep (QuickStep iterations 20 if chosen).
 msyn_skeleton_def msyn_default_skeleton_def(void);
 /// Validate the table and build the skeleton in the reference pose (all DOF
 /// dynamic, targets zero); NULL with a message in err.
@@ -118,6 +132,12 @@ void msyn_skeleton_joint_centre(const msyn_skeleton *sk, int b, double out[3]);
 void msyn_skeleton_distal_end(const msyn_skeleton *sk, int b, double out[3]);
 /// Total mass of every ODE body (segments and links), kg.
 double msyn_skeleton_total_mass(const msyn_skeleton *sk);
+/// Choose the stepper and QuickStep's sweeps (>= 1; with MSYN_STEPPER_STEP, <= 0
+/// keeps the current count); 0 or MSYN_EINVAL.
+int msyn_skeleton_set_stepper(msyn_skeleton *sk, msyn_stepper stepper, int quickstep_iterations);
+/// Advance the skeleton's world by dt with its stepper (dWorldStep or dWorldQuickStep);
+/// the one call every skeleton simulation steps through.
+void msyn_skeleton_world_step(msyn_skeleton *sk, double dt);
 /// Place every body at DOF values q (n_dof) and rates qd (NULL for zero).
 void msyn_skeleton_set_pose(msyn_skeleton *sk, const double *q, const double *qd);
 /// As set_pose, but only the bodies that are kinematic (their whole chain to the root);

@@ -136,7 +136,7 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
             return MSYN_EDIVERGED;
         if (sim->before_step)
             sim->before_step(sim->step_ctx, d->target_time[k] + s * d->dt);
-        dWorldStep(d->skeleton->world, d->dt);
+        msyn_skeleton_world_step(d->skeleton, d->dt);
         if (sim->after_step)
             sim->after_step(sim->step_ctx);
     }
@@ -219,7 +219,7 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
                                            dJointGetHingeAngle(h[j])) / d->dt;
                 dJointSetHingeParam(h[j], dParamVel, v);
             }
-            dWorldStep(d->skeleton->world, d->dt);
+            msyn_skeleton_world_step(d->skeleton, d->dt);
             for (int j = 0; j < 3; j++) {
                 // the motor's torque about the axis: body 1's constraint torque less
                 // the moment of the anchor force about its centre
