@@ -1,13 +1,17 @@
 // Skeleton figures: a full-body step at 1 kHz with the right arm's three
 // flexion DOF muscle-driven and the other 29 DOF kinematic, driven by the CMU
 // pitch (124_01, 2.0-4.0 s resampled to 1 kHz): drive + muscle layer +
-// dWorldStep. Also the all-kinematic replay step and the bench arm alone.
+// dWorldStep, and the same frame under dWorldQuickStep (20 iterations). Also the
+// all-kinematic replay step and the bench arm alone; and QuickStep's accuracy
+// on the twin's whole muscle-driven throw against dWorldStep (worst excursion
+// past any joint's stops, RMS of the flexion angles' difference).
 #include "arm_muscles.h"
 #include "bench.h"
 #include "bench_arm.h"
 #include "cmu_mapping.h"
 #include "kinematic_drive.h"
 #include "muscle_layer.h"
+#include "skel_throw.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -44,7 +48,7 @@ static double run(rig *r, int with_muscles)
             msyn_set_excitations(r->state, u);
             msyn_apply(r->model, r->state, 0.001);
         }
-        dWorldStep(r->sk->world, 0.001);
+        msyn_skeleton_world_step(r->sk, 0.001);
     }
     return (bench_now() - t0) * 1e9 / r->tr.n;
 }
@@ -63,6 +67,74 @@ static double full_body_lazy(void *arg)
     double ns = full_body(arg);
     r->sk->lazy_kinematic = 0;
     return ns;
+}
+
+static double full_body_quickstep(void *arg)
+{
+    rig *r = arg;
+    msyn_skeleton_set_stepper(r->sk, MSYN_STEPPER_QUICKSTEP, 20);
+    double ns = full_body(arg);
+    msyn_skeleton_set_stepper(r->sk, MSYN_STEPPER_STEP, 20);
+    return ns;
+}
+
+// Worst excursion past the stops (deg) of the enabled hinges after each step
+// (a servoed DOF's range widened to its recorded target), as tests/test_quickstep.c.
+typedef struct stop_probe {
+    msyn_skeleton *sk;
+    double worst_deg;
+} stop_probe;
+
+static void probe_stops(void *ctx)
+{
+    stop_probe *p = ctx;
+    msyn_skeleton *sk = p->sk;
+    for (int d = MSYN_SK_ROOT_DOF; d < sk->n_dof; d++) {
+        dJointID j = sk->dof_joint[d];
+        if (!dJointIsEnabled(j))
+            continue;
+        int b = sk->dof_body[d], first = d;
+        while (first > MSYN_SK_ROOT_DOF && sk->dof_body[first - 1] == b)
+            first--;
+        double lo = sk->spec[b].lo[d - first], hi = sk->spec[b].hi[d - first];
+        if (sk->kinematic[d])
+            lo = fmin(lo, sk->q_target[d]), hi = fmax(hi, sk->q_target[d]);
+        double q = dJointGetHingeAngle(j), v = q < lo ? lo - q : q > hi ? q - hi : 0.0;
+        p->worst_deg = fmax(p->worst_deg, v * 180.0 / M_PI);
+    }
+}
+
+static void quickstep_accuracy(void)
+{
+    static msyn_skel_throw s;
+    char err[256];
+    if (msyn_skel_throw_init_twin(&s, err, sizeof err)) {
+        fprintf(stderr, "bench_skeleton: %s\n", err);
+        return;
+    }
+    double *q[2] = {malloc(sizeof(double) * 3 * (size_t)s.n_target),
+                    malloc(sizeof(double) * 3 * (size_t)s.n_target)};
+    stop_probe p = {.sk = s.sk};
+    s.sim.before_step = NULL, s.sim.after_step = probe_stops, s.sim.step_ctx = &p;
+    int rc = !q[0] || !q[1];
+    for (int k = 0; k < 2 && !rc; k++) {
+        msyn_skeleton_set_stepper(s.sk, k ? MSYN_STEPPER_QUICKSTEP : MSYN_STEPPER_STEP, 20);
+        p.worst_deg = 0; // per run: the last, QuickStep's, is reported
+        rc = msyn_throw_sim_run(&s.sim, s.model, s.st, s.C0, MSYN_INPUT_EXCITATION, q[k]);
+    }
+    double ss = 0;
+    for (int i = 0; !rc && i < 3 * s.n_target; i++)
+        ss += pow((q[1][i] - q[0][i]) * 180.0 / M_PI, 2);
+    if (rc) {
+        fprintf(stderr, "bench_skeleton: the twin's throw diverged\n");
+    } else {
+        bench_report("quickstep_stop_violation_deg", p.worst_deg, "deg",
+                     "twin's muscle-driven throw, 20 iterations: <= dWorldStep's, or 1");
+        bench_report("quickstep_vs_step_rms_deg", sqrt(ss / (3.0 * s.n_target)), "deg",
+                     "flexion angles vs dWorldStep, <= 2");
+    }
+    free(q[0]), free(q[1]);
+    msyn_skel_throw_free(&s);
 }
 
 static double all_kinematic(void *arg)
@@ -133,12 +205,14 @@ void bench_skeleton(void)
     r.state = msyn_state_create(r.model);
     r.arm_state = msyn_state_create(r.arm_model);
     double full = bench_median(full_body, &r, 7);
+    double quick = bench_median(full_body_quickstep, &r, 7);
     double lazy = bench_median(full_body_lazy, &r, 7);
     double kin = bench_median(all_kinematic, &r, 7);
     double arm = bench_median(arm_alone, &r, 7);
     // Headline: every kinematic body posed every step (the default).
     bench_report("skeleton_step_ns", full, "ns", "right arm dynamic, 29 DOF kinematic");
     bench_report("skeleton_realtime_factor", 1e9 / (full * 1000), "x", ">= 100 at 1 kHz");
+    bench_report("skeleton_quickstep_ns", quick, "ns", "the same frame, dWorldQuickStep 20 iterations");
     bench_report("skeleton_lazy_step_ns", lazy, "ns", "lazy_kinematic: only boundary bodies posed");
     bench_report("skeleton_lazy_realtime_factor", 1e9 / (lazy * 1000), "x", ">= 100 at 1 kHz");
     bench_report("skeleton_replay_step_ns", kin, "ns", "all 32 DOF kinematic");
@@ -149,4 +223,5 @@ void bench_skeleton(void)
     msyn_bench_arm_destroy(&r.arm);
     msyn_trajectory_free(&r.tr);
     msyn_bvh_free(&bvh);
+    quickstep_accuracy();
 }
