@@ -10,8 +10,9 @@ msyn_skeleton_def msyn_default_skeleton_def(void)
 {
     msyn_skeleton_def d;
     memset(&d, 0, sizeof d);
-    d.link_fraction = 0.02;
-    d.link_inertia_fraction = 0.25;
+    d.link_fraction = 0.01;
+    d.quickstep_link_fraction = 0.03;
+    d.quickstep_link_inertia_fraction = 0.25;
     d.servo_fmax = dInfinity;
     d.gravity = 9.81;
     d.stepper = MSYN_STEPPER_STEP;
@@ -26,9 +27,13 @@ static int validate(const msyn_skeleton_def *def, char *err, size_t n)
     if (!(def->link_fraction > 0 && def->link_fraction < 0.5))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: link_fraction %g not in (0, 0.5)",
                          def->link_fraction);
-    if (!(def->link_inertia_fraction > 0 && def->link_inertia_fraction < 0.5))
-        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: link_inertia_fraction %g not in (0, 0.5)",
-                         def->link_inertia_fraction);
+    if (!(def->quickstep_link_fraction > 0 && def->quickstep_link_fraction < 0.5))
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: quickstep_link_fraction %g not in (0, 0.5)",
+                         def->quickstep_link_fraction);
+    if (!(def->quickstep_link_inertia_fraction > 0 && def->quickstep_link_inertia_fraction < 0.5))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "skeleton: quickstep_link_inertia_fraction %g not in (0, 0.5)",
+                         def->quickstep_link_inertia_fraction);
     if (!(def->servo_fmax > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: servo_fmax must be > 0");
     if (def->stepper != MSYN_STEPPER_STEP && def->stepper != MSYN_STEPPER_QUICKSTEP)
@@ -145,7 +150,9 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
     memcpy(sk->spec, def->bodies, sizeof *sk->spec * (size_t)nb);
     sk->servo_fmax = def->servo_fmax;
     sk->lazy_kinematic = def->lazy_kinematic && !def->space; // geoms need every pose
-    sk->stepper = def->stepper;
+    sk->link_fraction = def->link_fraction;
+    sk->quickstep_link_fraction = def->quickstep_link_fraction;
+    sk->quickstep_link_inertia_fraction = def->quickstep_link_inertia_fraction;
     sk->quickstep_iterations = def->quickstep_iterations > 0 ? def->quickstep_iterations : 20;
     if (def->world) {
         sk->world = def->world;
@@ -166,9 +173,7 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
         double m = s->mass;
         if (s->joint == MSYN_JOINT_HINGES)
             m *= 1 - def->link_fraction * (s->n_hinges - 1); // the links carry the rest
-        double scale = 1; // share of the segment's inertia this body keeps
-        if (s->joint == MSYN_JOINT_HINGES)
-            scale -= def->link_inertia_fraction * (s->n_hinges - 1);
+        double scale = m / s->mass;
         dMass dm;
         dMassSetZero(&dm);
         dMassSetParameters(&dm, m, 0, 0, 0, s->inertia[0] * scale, s->inertia[1] * scale,
@@ -235,14 +240,10 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
             if (h == s->n_hinges - 1) {
                 next = sk->body[b], next_node = b;
             } else {
-                // A link at the joint centre: link_fraction of the segment's mass and
-                // link_inertia_fraction of its principal inertia (the segment keeps the rest),
-                // so QuickStep's Gauss-Seidel sweeps see bodies of comparable inertia.
-                double f = def->link_fraction, fi = def->link_inertia_fraction;
+                // A link: small sphere-like mass at the joint centre.
+                double m = def->link_fraction * s->mass, r = 0.02;
                 dMass dm;
-                dMassSetZero(&dm);
-                dMassSetParameters(&dm, f * s->mass, 0, 0, 0, fi * s->inertia[0],
-                                   fi * s->inertia[1], fi * s->inertia[2], 0, 0, 0);
+                dMassSetSphereTotal(&dm, m, r);
                 next = dBodyCreate(sk->world);
                 dBodySetMass(next, &dm);
                 dBodySetPosition(next, s->joint_pos[0], s->joint_pos[1], s->joint_pos[2]);
@@ -278,6 +279,7 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
             if (!done[i] && (sk->node_parent[i] < 0 || done[sk->node_parent[i]]))
                 done[i] = 1, sk->node_order[k++] = i;
     free(done);
+    msyn_skeleton_set_stepper(sk, def->stepper, sk->quickstep_iterations); // validated
     return sk;
 }
 
@@ -364,14 +366,55 @@ double msyn_skeleton_total_mass(const msyn_skeleton *sk)
     return m;
 }
 
+// Masses for the stepper. dWorldStep solves the LCP exactly and takes links of
+// nearly no mass and inertia (link_fraction, a 2 cm sphere's inertia: the
+// segments are nearly the table's). QuickStep's Gauss-Seidel sweeps cannot
+// carry impulses across a body thousands of times lighter than its neighbours,
+// so under QuickStep each link takes quickstep_link_fraction of its segment's
+// mass and quickstep_link_inertia_fraction of its principal inertia, the
+// segment the rest.
+static void set_masses(msyn_skeleton *sk)
+{
+    int quick = sk->stepper == MSYN_STEPPER_QUICKSTEP;
+    double lf = quick ? sk->quickstep_link_fraction : sk->link_fraction;
+    for (int i = 0; i < sk->n_nodes; i++) {
+        const msyn_body_spec *s = &sk->spec[sk->node_segment[i]];
+        if (s->joint != MSYN_JOINT_HINGES || s->n_hinges < 2)
+            continue; // no links: the mass set at creation stands
+        int links = s->n_hinges - 1;
+        dMass dm;
+        dMassSetZero(&dm);
+        if (i < sk->n_bodies) { // the segment: the same computation as at creation for dWorldStep
+            double m = s->mass * (1 - lf * links);
+            double scale = quick ? 1 - sk->quickstep_link_inertia_fraction * links : m / s->mass;
+            dMassSetParameters(&dm, m, 0, 0, 0, s->inertia[0] * scale, s->inertia[1] * scale,
+                               s->inertia[2] * scale, 0, 0, 0);
+        } else if (quick) {
+            double fi = sk->quickstep_link_inertia_fraction;
+            dMassSetParameters(&dm, lf * s->mass, 0, 0, 0, fi * s->inertia[0],
+                               fi * s->inertia[1], fi * s->inertia[2], 0, 0, 0);
+        } else {
+            dMassSetSphereTotal(&dm, lf * s->mass, 0.02);
+        }
+        dBodyID b = sk->node_body[i];
+        int kinematic = dBodyIsKinematic(b);
+        dBodySetMass(b, &dm);
+        if (kinematic) // dBodySetMass gives a kinematic body its inverse mass back
+            dBodySetKinematic(b);
+    }
+}
+
 int msyn_skeleton_set_stepper(msyn_skeleton *sk, msyn_stepper stepper, int quickstep_iterations)
 {
     if ((stepper != MSYN_STEPPER_STEP && stepper != MSYN_STEPPER_QUICKSTEP) ||
         (stepper == MSYN_STEPPER_QUICKSTEP && quickstep_iterations < 1))
         return MSYN_EINVAL;
-    sk->stepper = stepper;
     if (quickstep_iterations > 0)
         sk->quickstep_iterations = quickstep_iterations;
+    if (stepper != sk->stepper || stepper == MSYN_STEPPER_QUICKSTEP) {
+        sk->stepper = stepper;
+        set_masses(sk);
+    }
     return 0;
 }
 

@@ -7,11 +7,13 @@
 // translation of its joint centre, then yaw z, pitch y, roll x: R = Rz Ry Rx).
 // Anchors and axes are set in the reference pose, so zero angles are the
 // reference pose. World z is up, x forward, y left. Each link body takes
-// link_fraction of its segment's mass (at the joint centre) and
-// link_inertia_fraction of its principal inertia, so the total mass and
-// inertia are the table's (links of nearly no inertia make dWorldQuickStep's
-// Gauss-Seidel sweeps diverge: see README, "The skeleton"). node_body
-// (n_nodes: segments, then links) is the body list for msyn_snapshot_create.
+// link_fraction of its segment's mass (at the joint centre), so the total mass
+// is the table's, and a 2 cm sphere's inertia; under dWorldQuickStep
+// (msyn_skeleton_set_stepper) a link takes quickstep_link_fraction of its
+// segment's mass and quickstep_link_inertia_fraction of its inertia instead:
+// links of nearly no inertia make QuickStep's Gauss-Seidel sweeps diverge
+// (README, "The skeleton"). node_body (n_nodes: segments, then links)
+// is the body list for msyn_snapshot_create.
 //
 // Each DOF is dynamic or kinematic (plugin/kinematic_drive.h). Bodies whose
 // every DOF up to the root is kinematic become ODE kinematic bodies whose pose
@@ -69,8 +71,9 @@ typedef struct msyn_skeleton_def {
     int n_bodies;
     dWorldID world;         ///< host world (borrowed) or 0: the skeleton makes and owns one
     dSpaceID space;         ///< if non-zero, one geom per segment is created in it
-    double link_fraction;   ///< each link body takes this share of its child's mass (0.02)
-    double link_inertia_fraction; ///< ... and this share of its principal inertia (0.25)
+    double link_fraction;   ///< each link body takes this share of its child's mass (0.01)
+    double quickstep_link_fraction;         ///< under QuickStep: a link's share of the mass (0.03)
+    double quickstep_link_inertia_fraction; ///< ... and of the principal inertia (0.25)
     double servo_fmax;      ///< torque cap of kinematic servos (N m); dInfinity (default) = exact velocity constraint
     double gravity;         ///< -z, used only for an owned world (9.81)
     int lazy_kinematic;     ///< 1: drive poses only the kinematic bodies jointed to dynamic
@@ -103,6 +106,7 @@ typedef struct msyn_skeleton {
     int lazy_kinematic;     ///< as in the def
     msyn_stepper stepper;   ///< as in the def (msyn_skeleton_set_stepper changes it)
     int quickstep_iterations;
+    double link_fraction, quickstep_link_fraction, quickstep_link_inertia_fraction; ///< as in the def
     int *node_boundary;     ///< 1: kinematic node jointed to a dynamic one (always posed);
                             ///< 2: a kinematic ancestor of one; 0: neither
     // Node tree (internal): parent node, incoming DOF (-1 weld/root), reference origin and anchor.
@@ -110,8 +114,8 @@ typedef struct msyn_skeleton {
     double *node_ref, *node_anchor, *node_axis;
 } msyn_skeleton;
 
-/// Defaults: no bodies, own world, link_fraction 0.02, link_inertia_fraction 0.25,
-/// servo_fmax dInfinity, gravity 9.81, dWorldStep (QuickStep iterations 20 if chosen).
+/// Defaults: no bodies, own world, link_fraction 0.01, servo_fmax dInfinity, gravity
+/// 9.81, dWorldStep (if QuickStep: 20 iterations, links of 3% mass and 25% inertia).
 msyn_skeleton_def msyn_default_skeleton_def(void);
 /// Validate the table and build the skeleton in the reference pose (all DOF
 /// dynamic, targets zero); NULL with a message in err.
@@ -133,7 +137,8 @@ void msyn_skeleton_distal_end(const msyn_skeleton *sk, int b, double out[3]);
 /// Total mass of every ODE body (segments and links), kg.
 double msyn_skeleton_total_mass(const msyn_skeleton *sk);
 /// Choose the stepper and QuickStep's sweeps (>= 1; with MSYN_STEPPER_STEP, <= 0
-/// keeps the current count); 0 or MSYN_EINVAL.
+/// keeps the current count), and set the link and segment inertias for it (see
+/// above; poses and velocities are kept); 0 or MSYN_EINVAL.
 int msyn_skeleton_set_stepper(msyn_skeleton *sk, msyn_stepper stepper, int quickstep_iterations);
 /// Advance the skeleton's world by dt with its stepper (dWorldStep or dWorldQuickStep);
 /// the one call every skeleton simulation steps through.

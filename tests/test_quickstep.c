@@ -2,9 +2,10 @@
 // twin's whole muscle-driven throw (its hidden truth: muscles, W, C(t), every
 // other DOF from the recorded kinematics) stays with the same throw under
 // dWorldStep (flexion angles within 2 deg RMS over the throw) and no joint goes
-// further past its stops than under dWorldStep (or 1 deg). Before the link
-// bodies carried a share of their segment's inertia, QuickStep diverged within
-// 0.4 s of this throw. Also: the stepper choice and its validation.
+// more than 1 deg past its stops.
+// Before the link bodies carried a share of their segment's inertia under
+// QuickStep, it diverged within 0.4 s of this throw. Also: the stepper choice,
+// its validation, and the link masses it sets.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -90,9 +91,10 @@ static void twin_throw_under_quickstep(void **unused)
                   sqrt(ss_j[2] / nt));
     assert_true(rms <= 2.0);
     // ODE engages a stop only once a step has crossed it, so either stepper may
-    // overshoot by up to one step's travel (the elbow meets its stop at 25 rad/s:
-    // 2.9 deg per 2 ms step); QuickStep must hold the stops as dWorldStep does.
-    assert_true(pq.worst_deg <= fmax(1.0, ps.worst_deg));
+    // overshoot by up to one step's travel (the elbow meets its stop at 25 rad/s,
+    // 2.9 deg per 2 ms step); on this throw both stay within 1 deg.
+    assert_true(ps.worst_deg <= 1.0);
+    assert_true(pq.worst_deg <= 1.0);
     free(q_step);
     free(q_quick);
     msyn_skel_throw_free(&s);
@@ -112,10 +114,13 @@ static void stepper_choice(void **unused)
     def.stepper = MSYN_STEPPER_QUICKSTEP, def.quickstep_iterations = 0;
     assert_null(msyn_skeleton_create(&def, err, sizeof err));
     assert_non_null(strstr(err, "quickstep_iterations"));
-    def.quickstep_iterations = 7, def.link_inertia_fraction = 0.5;
+    def.quickstep_iterations = 7, def.quickstep_link_inertia_fraction = 0.5;
     assert_null(msyn_skeleton_create(&def, err, sizeof err));
-    assert_non_null(strstr(err, "link_inertia_fraction"));
-    def.link_inertia_fraction = 0.25;
+    assert_non_null(strstr(err, "quickstep_link_inertia_fraction"));
+    def.quickstep_link_inertia_fraction = 0.25, def.quickstep_link_fraction = 0;
+    assert_null(msyn_skeleton_create(&def, err, sizeof err));
+    assert_non_null(strstr(err, "quickstep_link_fraction"));
+    def.quickstep_link_fraction = 0.03;
     msyn_skeleton *sk = msyn_skeleton_create(&def, err, sizeof err);
     assert_non_null(sk);
     assert_int_equal(sk->stepper, MSYN_STEPPER_QUICKSTEP);
@@ -123,15 +128,32 @@ static void stepper_choice(void **unused)
     assert_int_equal(dWorldGetQuickStepNumIterations(sk->world), 7);
     assert_int_equal(msyn_skeleton_set_stepper(sk, MSYN_STEPPER_QUICKSTEP, 0), MSYN_EINVAL);
     assert_int_equal(msyn_skeleton_set_stepper(sk, (msyn_stepper)2, 20), MSYN_EINVAL);
+    // Under QuickStep the shoulder's two links take 3% of the upper arm's mass
+    // and 25% of its inertia each; the total mass stays the table's.
+    int ua = msyn_skeleton_find_body(sk, "r_upper_arm");
+    dMass seg, link;
+    dBodyGetMass(sk->body[ua], &seg);
+    int ln = -1;
+    for (int i = sk->n_bodies; i < sk->n_nodes && ln < 0; i++)
+        if (sk->node_segment[i] == ua)
+            ln = i;
+    assert_true(ln >= 0);
+    dBodyGetMass(sk->node_body[ln], &link);
+    assert_true(fabs(seg.mass - 0.94 * specs[ua].mass) < 1e-12);
+    assert_true(fabs(seg.I[0] - 0.5 * specs[ua].inertia[0]) < 1e-15);
+    assert_true(fabs(link.mass - 0.03 * specs[ua].mass) < 1e-12);
+    assert_true(fabs(link.I[5] - 0.25 * specs[ua].inertia[1]) < 1e-15);
+    assert_true(fabs(msyn_skeleton_total_mass(sk) - 72.0) < 1e-9);
+    // Back to dWorldStep: 1% links of a 2 cm sphere's inertia, 0.4 m (0.02 m)^2.
     assert_int_equal(msyn_skeleton_set_stepper(sk, MSYN_STEPPER_STEP, 0), 0);
     assert_int_equal(sk->stepper, MSYN_STEPPER_STEP);
     assert_int_equal(sk->quickstep_iterations, 7);
-    // a segment and its links keep the table's inertia: shoulder = 2 links of 0.25
-    int ua = msyn_skeleton_find_body(sk, "r_upper_arm");
-    dMass seg;
     dBodyGetMass(sk->body[ua], &seg);
-    assert_true(fabs(seg.I[0] - 0.5 * specs[ua].inertia[0]) < 1e-15);
-    assert_true(fabs(seg.mass - (1 - 2 * def.link_fraction) * specs[ua].mass) < 1e-12);
+    dBodyGetMass(sk->node_body[ln], &link);
+    assert_true(fabs(seg.mass - 0.98 * specs[ua].mass) < 1e-12);
+    assert_true(fabs(seg.I[0] - 0.98 * specs[ua].inertia[0]) < 1e-15);
+    assert_true(fabs(link.I[0] - 0.4 * link.mass * 0.02 * 0.02) < 1e-18);
+    assert_true(fabs(msyn_skeleton_total_mass(sk) - 72.0) < 1e-9);
     msyn_skeleton_destroy(sk);
 }
 

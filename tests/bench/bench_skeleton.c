@@ -129,7 +129,7 @@ static void quickstep_accuracy(void)
         fprintf(stderr, "bench_skeleton: the twin's throw diverged\n");
     } else {
         bench_report("quickstep_stop_violation_deg", p.worst_deg, "deg",
-                     "twin's muscle-driven throw, 20 iterations: <= dWorldStep's, or 1");
+                     "twin's muscle-driven throw, 20 iterations: <= 1");
         bench_report("quickstep_vs_step_rms_deg", sqrt(ss / (3.0 * s.n_target)), "deg",
                      "flexion angles vs dWorldStep, <= 2");
     }
