@@ -106,6 +106,7 @@ static int make_skeleton(msyn_character *c, const msyn_character_def *d, char *e
     sd.n_bodies = MSYN_SKEL_BODIES;
     sd.world = d->world;
     sd.space = d->space;
+    sd.stepper = d->stepper;
     if ((rc = frame_of(d, sd.frame_rotation, err, n)))
         return rc;
     // the motion's first root position (frame x, y) stands over the spawn point

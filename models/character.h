@@ -56,6 +56,8 @@ typedef struct msyn_character_def {
     int n_target;             ///< >= 2
     const msyn_signal *kinematics, *kinematics_rate; ///< every DOF (rates may be NULL)
     double dt;                ///< the host's step (s); must divide the control period
+    msyn_stepper stepper;     ///< the stepper the host uses: MSYN_STEPPER_STEP (default) or
+                              ///< MSYN_STEPPER_QUICKSTEP (sets the skeleton's link masses for it)
     int hold_ball;            ///< 1: a ball in the right hand
     msyn_ball_def ball;       ///< its definition, in the character's frame (space, frame and
                               ///< owner are set by the character)

@@ -11,9 +11,13 @@ msyn_skeleton_def msyn_default_skeleton_def(void)
     msyn_skeleton_def d;
     memset(&d, 0, sizeof d);
     d.link_fraction = 0.01;
+    d.quickstep_link_fraction = 0.03;
+    d.quickstep_link_inertia_fraction = 0.25;
     d.servo_fmax = dInfinity;
     d.gravity = 9.81;
     d.frame_rotation[0] = d.frame_rotation[4] = d.frame_rotation[8] = 1.0;
+    d.stepper = MSYN_STEPPER_STEP;
+    d.quickstep_iterations = 20;
     return d;
 }
 
@@ -24,6 +28,13 @@ static int validate(const msyn_skeleton_def *def, char *err, size_t n)
     if (!(def->link_fraction > 0 && def->link_fraction < 0.5))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: link_fraction %g not in (0, 0.5)",
                          def->link_fraction);
+    if (!(def->quickstep_link_fraction > 0 && def->quickstep_link_fraction < 0.5))
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: quickstep_link_fraction %g not in (0, 0.5)",
+                         def->quickstep_link_fraction);
+    if (!(def->quickstep_link_inertia_fraction > 0 && def->quickstep_link_inertia_fraction < 0.5))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "skeleton: quickstep_link_inertia_fraction %g not in (0, 0.5)",
+                         def->quickstep_link_inertia_fraction);
     if (!(def->servo_fmax > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: servo_fmax must be > 0");
     const double *R = def->frame_rotation;
@@ -43,6 +54,11 @@ static int validate(const msyn_skeleton_def *def, char *err, size_t n)
     for (int k = 0; k < 3; k++)
         if (!isfinite(def->frame_origin[k]))
             return msyn_fail(err, n, MSYN_EINVAL, "skeleton: frame_origin is not finite");
+    if (def->stepper != MSYN_STEPPER_STEP && def->stepper != MSYN_STEPPER_QUICKSTEP)
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: stepper %d unknown", (int)def->stepper);
+    if (def->stepper == MSYN_STEPPER_QUICKSTEP && def->quickstep_iterations < 1)
+        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: quickstep_iterations %d must be >= 1",
+                         def->quickstep_iterations);
     for (int b = 0; b < def->n_bodies; b++) {
         const msyn_body_spec *s = &def->bodies[b];
         if (b == 0 && (s->parent != -1 || s->joint != MSYN_JOINT_FREE))
@@ -164,6 +180,10 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
                     def->frame_origin[2] != 0;
     sk->servo_fmax = def->servo_fmax;
     sk->lazy_kinematic = def->lazy_kinematic && !def->space; // geoms need every pose
+    sk->link_fraction = def->link_fraction;
+    sk->quickstep_link_fraction = def->quickstep_link_fraction;
+    sk->quickstep_link_inertia_fraction = def->quickstep_link_inertia_fraction;
+    sk->quickstep_iterations = def->quickstep_iterations > 0 ? def->quickstep_iterations : 20;
     if (def->world) {
         sk->world = def->world;
     } else {
@@ -293,6 +313,7 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
     // the world's, the joints keep their zero angles (ODE stores them relative).
     if (sk->has_frame)
         msyn_skeleton_set_pose(sk, sk->q_target, NULL);
+    msyn_skeleton_set_stepper(sk, def->stepper, sk->quickstep_iterations); // validated
     return sk;
 }
 
@@ -401,6 +422,69 @@ double msyn_skeleton_total_mass(const msyn_skeleton *sk)
         m += dm.mass;
     }
     return m;
+}
+
+// Masses for the stepper. dWorldStep solves the LCP exactly and takes links of
+// nearly no mass and inertia (link_fraction, a 2 cm sphere's inertia: the
+// segments are nearly the table's). QuickStep's Gauss-Seidel sweeps cannot
+// carry impulses across a body thousands of times lighter than its neighbours,
+// so under QuickStep each link takes quickstep_link_fraction of its segment's
+// mass and quickstep_link_inertia_fraction of its principal inertia, the
+// segment the rest.
+static void set_masses(msyn_skeleton *sk)
+{
+    int quick = sk->stepper == MSYN_STEPPER_QUICKSTEP;
+    double lf = quick ? sk->quickstep_link_fraction : sk->link_fraction;
+    for (int i = 0; i < sk->n_nodes; i++) {
+        const msyn_body_spec *s = &sk->spec[sk->node_segment[i]];
+        if (s->joint != MSYN_JOINT_HINGES || s->n_hinges < 2)
+            continue; // no links: the mass set at creation stands
+        int links = s->n_hinges - 1;
+        dMass dm;
+        dMassSetZero(&dm);
+        if (i < sk->n_bodies) { // the segment: the same computation as at creation for dWorldStep
+            double m = s->mass * (1 - lf * links);
+            double scale = quick ? 1 - sk->quickstep_link_inertia_fraction * links : m / s->mass;
+            dMassSetParameters(&dm, m, 0, 0, 0, s->inertia[0] * scale, s->inertia[1] * scale,
+                               s->inertia[2] * scale, 0, 0, 0);
+        } else if (quick) {
+            double fi = sk->quickstep_link_inertia_fraction;
+            dMassSetParameters(&dm, lf * s->mass, 0, 0, 0, fi * s->inertia[0],
+                               fi * s->inertia[1], fi * s->inertia[2], 0, 0, 0);
+        } else {
+            dMassSetSphereTotal(&dm, lf * s->mass, 0.02);
+        }
+        dBodyID b = sk->node_body[i];
+        int kinematic = dBodyIsKinematic(b);
+        dBodySetMass(b, &dm);
+        if (kinematic) // dBodySetMass gives a kinematic body its inverse mass back
+            dBodySetKinematic(b);
+    }
+}
+
+int msyn_skeleton_set_stepper(msyn_skeleton *sk, msyn_stepper stepper, int quickstep_iterations)
+{
+    if ((stepper != MSYN_STEPPER_STEP && stepper != MSYN_STEPPER_QUICKSTEP) ||
+        (stepper == MSYN_STEPPER_QUICKSTEP && quickstep_iterations < 1))
+        return MSYN_EINVAL;
+    if (quickstep_iterations > 0)
+        sk->quickstep_iterations = quickstep_iterations;
+    if (stepper != sk->stepper || stepper == MSYN_STEPPER_QUICKSTEP) {
+        sk->stepper = stepper;
+        set_masses(sk);
+    }
+    return 0;
+}
+
+void msyn_skeleton_world_step(msyn_skeleton *sk, double dt)
+{
+    if (sk->stepper == MSYN_STEPPER_QUICKSTEP) {
+        // set each step: a borrowed world may be stepped by its host with another count
+        dWorldSetQuickStepNumIterations(sk->world, sk->quickstep_iterations);
+        dWorldQuickStep(sk->world, dt);
+    } else {
+        dWorldStep(sk->world, dt);
+    }
 }
 
 static void cross(const double a[3], const double b[3], double c[3])

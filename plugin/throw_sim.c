@@ -147,7 +147,7 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
     for (int s = 0; s < sim->steps_per_sample; s++) {
         if (msyn_throw_sim_before_step(sim, model, state, s))
             return MSYN_EDIVERGED;
-        dWorldStep(d->skeleton->world, d->dt);
+        msyn_skeleton_world_step(d->skeleton, d->dt);
         if (sim->after_step)
             sim->after_step(sim->step_ctx);
     }
@@ -230,7 +230,7 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
                                            dJointGetHingeAngle(h[j])) / d->dt;
                 dJointSetHingeParam(h[j], dParamVel, v);
             }
-            dWorldStep(d->skeleton->world, d->dt);
+            msyn_skeleton_world_step(d->skeleton, d->dt);
             for (int j = 0; j < 3; j++) {
                 // the motor's torque about the axis: body 1's constraint torque less
                 // the moment of the anchor force about its centre

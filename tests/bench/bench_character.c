@@ -27,6 +27,7 @@ static double frame_us(void *arg)
     msyn_character_def d = msyn_default_character_def();
     d.world = w, d.space = space;
     d.up[1] = 1, d.up[2] = 0;
+    d.stepper = MSYN_STEPPER_QUICKSTEP;
     msyn_character_def_set_motion(&d, &s->motion);
     msyn_character *c[MAX_CHARACTERS];
     char err[256];
