@@ -57,7 +57,7 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_LIB_OBJ := $(filter-out $(BUILD)/obj/demos/msyn.o,$(CLI_OBJ))
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH    := $(BUILD)/bench/bench
-INSTALLED:= $(BUILD)/installed/embed $(BUILD)/installed/api_cpp
+INSTALLED:= $(BUILD)/installed/embed $(BUILD)/installed/api_cpp $(BUILD)/installed/game
 
 .PHONY: all deps test demo bench install clean data fuzz fuzz-run valgrind FORCE
 .SECONDARY: # keep test objects between runs
@@ -225,6 +225,13 @@ $(BUILD)/installed/embed: demos/embed/embed.c $(BUILD)/stage.stamp
 	@echo "  CC      $@ (installed, C11)"
 	@$(CC) -std=c11 -Wall -Wextra -Wpedantic -Werror $(SANFLAGS) -o $@ $< \
 	  $$($(STAGE_PC) --cflags --libs msyn) -Wl,-rpath,$(STAGE)$(PREFIX)/lib
+# The game example: four characters in a y-up world of its own (cairo for its picture).
+$(BUILD)/installed/game: demos/game/game.c $(BUILD)/stage.stamp
+	@mkdir -p $(dir $@)
+	@echo "  CC      $@ (installed, C11)"
+	@$(CC) -std=c11 -Wall -Wextra -Wpedantic -Werror $(SANFLAGS) -o $@ $< \
+	  $$($(STAGE_PC) --cflags --libs msyn) $$(pkg-config --cflags --libs cairo) -lm \
+	  -Wl,-rpath,$(STAGE)$(PREFIX)/lib
 $(BUILD)/installed/api_cpp: tests/installed/api_cpp.cpp $(BUILD)/stage.stamp
 	@mkdir -p $(dir $@)
 	@echo "  CXX     $@ (installed, C++17)"

@@ -16,6 +16,7 @@ msyn_character_def msyn_default_character_def(void)
     d.stature = 1.86;
     d.mass = 72.0;
     d.dt = 0.002;
+    d.predictive_stops = 1;
     d.ball = msyn_default_ball_def();
     return d;
 }
@@ -107,6 +108,7 @@ static int make_skeleton(msyn_character *c, const msyn_character_def *d, char *e
     sd.world = d->world;
     sd.space = d->space;
     sd.stepper = d->stepper;
+    sd.predictive_stops = d->predictive_stops;
     if ((rc = frame_of(d, sd.frame_rotation, err, n)))
         return rc;
     // the motion's first root position (frame x, y) stands over the spawn point

@@ -56,6 +56,8 @@ typedef struct msyn_character_def {
     int n_target;             ///< >= 2
     const msyn_signal *kinematics, *kinematics_rate; ///< every DOF (rates may be NULL)
     double dt;                ///< the host's step (s); must divide the control period
+    int predictive_stops;     ///< 1 (default): joints stopped at their stops, never past
+                              ///< (msyn_skeleton_def.predictive_stops); 0: ODE's stops alone
     msyn_stepper stepper;     ///< the stepper the host uses: MSYN_STEPPER_STEP (default) or
                               ///< MSYN_STEPPER_QUICKSTEP (sets the skeleton's link masses for it)
     int hold_ball;            ///< 1: a ball in the right hand
@@ -99,7 +101,8 @@ void msyn_character_motion_free(msyn_character_motion *m);
 /// Point d's motion fields (params, W, C, targets, kinematics) at m.
 void msyn_character_def_set_motion(msyn_character_def *d, const msyn_character_motion *m);
 
-/// Up +z at the origin, heading 0, 1.86 m, 72 kg, dt 2 ms, no motion, no ball
+/// Up +z at the origin, heading 0, 1.86 m, 72 kg, dt 2 ms, dWorldStep, predictive
+/// stops, no motion, no ball
 /// (ball: msyn_default_ball_def).
 msyn_character_def msyn_default_character_def(void);
 /// Build the character in its start pose (the motion's first sample); NULL

@@ -122,16 +122,38 @@ void msyn_skeleton_set_targets(msyn_skeleton *sk, const double *q, const double 
         memset(sk->qd_target, 0, sizeof(double) * (size_t)sk->n_dof);
 }
 
+// A dynamic hinge that would pass a stop within dt at its present rate gets a
+// motor that brings it exactly to the stop at the step's end (an equality row
+// for this step); otherwise its motor is off.
+static void stop_ahead(dJointID h, double dt)
+{
+    double q = dJointGetHingeAngle(h), ahead = q + dJointGetHingeAngleRate(h) * dt;
+    double lo = dJointGetHingeParam(h, dParamLoStop), hi = dJointGetHingeParam(h, dParamHiStop);
+    double stop = ahead < lo ? lo : ahead > hi ? hi : NAN;
+    if (isnan(stop) || q < lo || q > hi) { // past a stop already: ODE's stop row acts
+        dJointSetHingeParam(h, dParamFMax, 0.0);
+        return;
+    }
+    dJointSetHingeParam(h, dParamVel, (stop - q) / dt);
+    dJointSetHingeParam(h, dParamFMax, dInfinity);
+}
+
 void msyn_skeleton_drive(msyn_skeleton *sk, double dt)
 {
     msyn_skeleton_place_kinematic(sk, sk->q_target, sk->qd_target, sk->lazy_kinematic);
     double k = sk->servo_gain > 0 ? sk->servo_gain : 1.0 / dt;
     for (int oi = 0; oi < sk->n_nodes; oi++) {
         int i = sk->node_order[oi], d = sk->node_dof[i];
-        if (d < 0 || sk->node_kin[i] || !sk->kinematic[d])
+        if (d < 0 || sk->node_kin[i])
             continue;
-        double e = remainder(sk->q_target[d] - dJointGetHingeAngle(sk->dof_joint[d]), 2 * M_PI);
-        dJointSetHingeParam(sk->dof_joint[d], dParamVel, sk->qd_target[d] + k * e);
+        dJointID h = sk->dof_joint[d];
+        if (!sk->kinematic[d]) {
+            if (sk->predictive_stops)
+                stop_ahead(h, dt);
+            continue;
+        }
+        double e = remainder(sk->q_target[d] - dJointGetHingeAngle(h), 2 * M_PI);
+        dJointSetHingeParam(h, dParamVel, sk->qd_target[d] + k * e);
     }
 }
 

@@ -180,6 +180,7 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
                     def->frame_origin[2] != 0;
     sk->servo_fmax = def->servo_fmax;
     sk->lazy_kinematic = def->lazy_kinematic && !def->space; // geoms need every pose
+    sk->predictive_stops = def->predictive_stops;
     sk->link_fraction = def->link_fraction;
     sk->quickstep_link_fraction = def->quickstep_link_fraction;
     sk->quickstep_link_inertia_fraction = def->quickstep_link_inertia_fraction;

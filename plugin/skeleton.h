@@ -85,6 +85,12 @@ typedef struct msyn_skeleton_def {
     /// in the world: world = frame_rotation (row-major) * p + frame_origin.
     /// The default is the identity; an all-zero rotation is taken as identity.
     double frame_rotation[9], frame_origin[3];
+    /// 1: a dynamic hinge about to cross a stop within the coming step is
+    /// stopped at it by a one-step velocity motor (msyn_skeleton_drive), so it
+    /// never passes it; 0 (default): ODE's stops alone, which engage only once
+    /// crossed (an elbow extending at 25 rad/s passes its stop by up to 2.9 deg
+    /// in a 2 ms step).
+    int predictive_stops;
     msyn_stepper stepper;   ///< MSYN_STEPPER_STEP (default) or MSYN_STEPPER_QUICKSTEP
     int quickstep_iterations; ///< Gauss-Seidel sweeps per QuickStep (20, ODE's default), >= 1
 } msyn_skeleton_def;
@@ -111,6 +117,7 @@ typedef struct msyn_skeleton {
     double servo_gain;      ///< 1/s; 0 = deadbeat 1/dt
     double servo_fmax;
     int lazy_kinematic;     ///< as in the def
+    int predictive_stops;   ///< as in the def
     msyn_stepper stepper;   ///< as in the def (msyn_skeleton_set_stepper changes it)
     int quickstep_iterations;
     double link_fraction, quickstep_link_fraction, quickstep_link_inertia_fraction; ///< as in the def

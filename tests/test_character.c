@@ -120,6 +120,7 @@ static void z_up_matches_offline(void **s)
     const double up[3] = {0, 0, 1};
     host h = host_make(up);
     msyn_character_def d = twin_def(h.world, h.space);
+    d.predictive_stops = 0; // ODE's stops alone, as offline
     // spawned where the offline throw starts: the same frame as the world's
     d.position[0] = fx.tw.kinematics[0], d.position[1] = fx.tw.kinematics[1];
     char err[256];
@@ -139,12 +140,51 @@ static void z_up_matches_offline(void **s)
     host_free(&h);
 }
 
+// The default: joints stopped at their stops. ODE's stops alone let the elbow
+// pass its -5 deg stop by 1.77 deg at 0.9 s (dWorldStep) or 2.2 deg (QuickStep).
+static void predictive_stops_hold(void **s)
+{
+    (void)s;
+    const double up[3] = {0, 0, 1};
+    for (int quick = 0; quick < 2; quick++) {
+        host h = host_make(up);
+        msyn_character_def d = twin_def(h.world, h.space);
+        d.stepper = quick ? MSYN_STEPPER_QUICKSTEP : MSYN_STEPPER_STEP;
+        d.position[0] = fx.tw.kinematics[0], d.position[1] = fx.tw.kinematics[1];
+        char err[256];
+        msyn_character *c = msyn_character_create(&d, err, sizeof err);
+        assert_non_null(c);
+        double worst = 0;
+        for (int step = 0; step < 1000; step++) {
+            assert_int_equal(msyn_character_before_step(c, 0.002, err, sizeof err), 0);
+            dSpaceCollide(h.space, NULL, msyn_character_near_callback);
+            if (quick)
+                dWorldQuickStep(h.world, 0.002);
+            else
+                dWorldStep(h.world, 0.002);
+            assert_int_equal(msyn_character_after_step(c, err, sizeof err), 0);
+            double v = msyn_character_stop_violation(c);
+            worst = v > worst ? v : worst;
+        }
+        const msyn_ball_report *r = &c->ball.report;
+        double e = hypot(r->landing_point[0] - fx.landing[0], r->landing_point[1] - fx.landing[1]);
+        print_message("%s: worst stop violation %.3f deg; lands %.4f m from the offline landing\n",
+                      quick ? "QuickStep(20)" : "dWorldStep", worst * 180 / M_PI, e);
+        assert_true(r->landed);
+        assert_true(worst * 180 / M_PI < (quick ? 0.5 : 0.05));
+        assert_true(e < (quick ? 0.1 : 0.02)); // QuickStep moves the throw by ~1 deg RMS
+        msyn_character_destroy(c);
+        host_free(&h);
+    }
+}
+
 static void y_up_two_characters(void **s)
 {
     (void)s;
     const double up[3] = {0, 1, 0};
     host h = host_make(up);
     msyn_character_def d = twin_def(h.world, h.space);
+    d.predictive_stops = 0; // as offline
     d.up[0] = 0, d.up[1] = 1, d.up[2] = 0;
     char err[256];
     msyn_character *c[2];
@@ -249,6 +289,7 @@ int main(void)
 {
     dInitODE2(0);
     const struct CMUnitTest tests[] = {cmocka_unit_test(z_up_matches_offline),
+                                       cmocka_unit_test(predictive_stops_hold),
                                        cmocka_unit_test(y_up_two_characters),
                                        cmocka_unit_test(bad_definitions),
                                        cmocka_unit_test(near_sorts_pairs)};
