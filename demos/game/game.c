@@ -4,7 +4,8 @@
 // with dWorldQuickStep (ODE's default 20 iterations) and collided by the
 // game's own near callback, which hands the library its pairs first. Prints
 // each character's landing point and worst joint-stop violation; writes a top
-// view of the four ball paths and the boxes (game.png).
+// view of the four ball paths and the boxes (game.png). Exit status 0 when
+// every ball landed and no joint passed its stop by more than 1 degree.
 //   cc -std=c11 game.c $(pkg-config --cflags --libs msyn cairo)
 //   ./a.out [OUT_DIR]     (default out/game)
 #include <cairo.h>
@@ -248,5 +249,6 @@ int main(int argc, char **argv)
     dSpaceDestroy(g.space);
     dWorldDestroy(g.world);
     dCloseODE();
-    return landed == CHARACTERS ? 0 : 1;
+    // every ball landed, no joint more than 1 degree past its stop
+    return landed == CHARACTERS && worst_all * 180 / M_PI <= 1.0 ? 0 : 1;
 }
