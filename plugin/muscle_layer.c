@@ -5,7 +5,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { STATE_ARRAYS = 9 };
+enum { STATE_ARRAYS = 9, MAX_AXES = 3 };
+
+// One ODE joint the model drives: read once and given one torque call per step,
+// with every axis that muscles act on.
+struct msyn_ode_joint {
+    dJointID joint;
+    int type;          // dJointTypeHinge, dJointTypeUniversal or dJointTypeAMotor
+    int n_axes;        // the joint's rotational axes: 1, 2 or 3
+    int dof[MAX_AXES]; // the model's DOF index of each axis, -1 where no muscle acts
+};
 
 // n_muscles doubles for each of the STATE_ARRAYS arrays, then three per joint.
 static size_t state_doubles(const msyn_state *s)
@@ -17,7 +26,7 @@ msyn_muscle_def msyn_default_muscle_def(void)
 {
     // Biceps long head of the design's table (MoBL-ARMS 4.1); joint must be set.
     return (msyn_muscle_def){
-        .name = "muscle", .joint = NULL, .axis_sign = 1, .f0 = 525.1, .l_opt = 0.1157,
+        .name = "muscle", .joint = NULL, .axis_sign = 1, .axis = 0, .f0 = 525.1, .l_opt = 0.1157,
         .l_tendon = 0.2723, .l_rest = 0.1157, .moment_arm = 0.03, .q_rest = 0.0,
         .v_max = 10.0, .curves = MSYN_CURVES_DEGROOTE2016};
 }
@@ -39,6 +48,22 @@ msyn_mt_params msyn_muscle_def_params(const msyn_muscle_def *d)
                             .v_max = d->v_max, .curves = d->curves, .tables = NULL};
 }
 
+// Rotational axes msyn can drive on a joint; 0 for a type it cannot (or an
+// AMotor in user mode, whose angles are whatever the host last set).
+static int joint_axes(dJointID j)
+{
+    switch (dJointGetType(j)) {
+    case dJointTypeHinge:
+        return 1;
+    case dJointTypeUniversal:
+        return 2;
+    case dJointTypeAMotor:
+        return dJointGetAMotorMode(j) == dAMotorEuler ? 3 : 0;
+    default:
+        return 0;
+    }
+}
+
 static int check_muscle(const msyn_muscle_def *m, int i, char *err, size_t n)
 {
     const char *nm = m->name ? m->name : "?";
@@ -47,9 +72,22 @@ static int check_muscle(const msyn_muscle_def *m, int i, char *err, size_t n)
                          MSYN_NAME_MAX - 1);
     if (!m->joint)
         return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint is null", nm);
-    if (dJointGetType(m->joint) != dJointTypeHinge)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint is not a hinge (type %d)", nm,
-                         (int)dJointGetType(m->joint));
+    int type = (int)dJointGetType(m->joint), n_axes = joint_axes(m->joint);
+    if (n_axes == 0 && type == dJointTypeAMotor)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: joint is an AMotor in user mode, whose angles ODE does not "
+                         "compute; set dJointSetAMotorMode(joint, dAMotorEuler)", nm);
+    if (n_axes == 0)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: joint is not a hinge, universal or Euler-mode AMotor "
+                         "(ODE joint type %d)", nm, type);
+    if (!dJointGetBody(m->joint, 0) && !dJointGetBody(m->joint, 1))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint is attached to no body", nm);
+    if (m->axis < 0 || m->axis >= n_axes)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: axis %d is outside 0..%d for a %s joint",
+                         nm, m->axis, n_axes - 1,
+                         type == dJointTypeHinge ? "hinge" : type == dJointTypeUniversal ? "universal"
+                                                                                        : "AMotor");
     if (m->axis_sign != 1 && m->axis_sign != -1)
         return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: axis_sign %d is not +1 or -1", nm,
                          m->axis_sign);
@@ -96,12 +134,16 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
     m->name = calloc((size_t)n, sizeof *m->name);
     m->joint = calloc((size_t)n, sizeof *m->joint);
     m->axis_sign = calloc((size_t)n, sizeof *m->axis_sign);
+    m->axis = calloc((size_t)n, sizeof *m->axis);
     m->params = calloc((size_t)n, sizeof *m->params);
     m->W = k ? malloc(sizeof(double) * (size_t)(n * k)) : NULL;
     m->joints = calloc((size_t)n, sizeof *m->joints);
+    m->joint_axis = calloc((size_t)n, sizeof *m->joint_axis);
     m->muscle_joint = calloc((size_t)n, sizeof *m->muscle_joint);
-    if (!m->name || !m->joint || !m->axis_sign || !m->params || (k && !m->W) || !m->joints ||
-        !m->muscle_joint || msyn_curve_tables_build(&m->tables)) {
+    m->ode_joints_ = calloc((size_t)n, sizeof *m->ode_joints_);
+    if (!m->name || !m->joint || !m->axis_sign || !m->axis || !m->params || (k && !m->W) ||
+        !m->joints || !m->joint_axis || !m->muscle_joint || !m->ode_joints_ ||
+        msyn_curve_tables_build(&m->tables)) {
         msyn_model_destroy(m);
         msyn_fail(err, err_len, MSYN_ENOMEM, "model: out of memory");
         return NULL;
@@ -112,14 +154,29 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
         strcpy(m->name[i], d->name);
         m->joint[i] = d->joint;
         m->axis_sign[i] = d->axis_sign;
+        m->axis[i] = d->axis;
         m->params[i] = msyn_muscle_def_params(d);
         m->params[i].tables = &m->tables;
-        // several muscles per hinge: read each hinge once per step, add one torque
+        // several muscles per DOF and several DOF per joint: read each joint
+        // once per step, add its axes' net torques in one call
         int j = 0;
-        while (j < m->n_joints && m->joints[j] != d->joint)
+        while (j < m->n_joints && !(m->joints[j] == d->joint && m->joint_axis[j] == d->axis))
             j++;
-        if (j == m->n_joints)
-            m->joints[m->n_joints++] = d->joint;
+        if (j == m->n_joints) {
+            m->joints[j] = d->joint;
+            m->joint_axis[j] = d->axis;
+            m->n_joints++;
+            int g = 0;
+            while (g < m->n_ode_joints_ && m->ode_joints_[g].joint != d->joint)
+                g++;
+            struct msyn_ode_joint *o = &m->ode_joints_[g];
+            if (g == m->n_ode_joints_) {
+                m->n_ode_joints_++;
+                *o = (struct msyn_ode_joint){.joint = d->joint, .type = dJointGetType(d->joint),
+                                             .n_axes = joint_axes(d->joint), .dof = {-1, -1, -1}};
+            }
+            o->dof[d->axis] = j;
+        }
         m->muscle_joint[i] = j;
     }
     if (k)
@@ -134,10 +191,13 @@ void msyn_model_destroy(msyn_model *m)
     free(m->name);
     free(m->joint);
     free(m->axis_sign);
+    free(m->axis);
     free(m->params);
     free(m->W);
     free(m->joints);
+    free(m->joint_axis);
     free(m->muscle_joint);
+    free(m->ode_joints_);
     msyn_curve_tables_free(&m->tables);
     free(m);
 }
@@ -238,14 +298,76 @@ int msyn_set_synergy_coeffs(const msyn_model *m, msyn_state *s, const double *c,
     return 0;
 }
 
+// cos of the AMotor's middle Euler angle, from its current axes: ODE reports
+// axis 0 as a1 x a2 and axis 2 as a0 x a1 (a_i the Euler axes), so a0 = a1 x
+// (a0 x a1) and a0 . (a1 x a2) = |a2 x a0| = cos(angle 1).
+static double amotor_cos_middle(dJointID j)
+{
+    dVector3 d0, a1, d2, a0;
+    dJointGetAMotorAxis(j, 0, d0);
+    dJointGetAMotorAxis(j, 1, a1);
+    dJointGetAMotorAxis(j, 2, d2);
+    dCalcVectorCross3(a0, a1, d2);
+    return dCalcVectorDot3(d0, a0);
+}
+
+// Angle and rate of every driven axis of one ODE joint into the DOF arrays.
+static void read_joint(const struct msyn_ode_joint *o, double *angle, double *rate)
+{
+    dJointID j = o->joint;
+    const int *dof = o->dof;
+    switch (o->type) {
+    case dJointTypeHinge:
+        angle[dof[0]] = dJointGetHingeAngle(j);
+        rate[dof[0]] = dJointGetHingeAngleRate(j);
+        break;
+    case dJointTypeUniversal:
+        if (dof[0] >= 0) {
+            angle[dof[0]] = dJointGetUniversalAngle1(j);
+            rate[dof[0]] = dJointGetUniversalAngle1Rate(j);
+        }
+        if (dof[1] >= 0) {
+            angle[dof[1]] = dJointGetUniversalAngle2(j);
+            rate[dof[1]] = dJointGetUniversalAngle2Rate(j);
+        }
+        break;
+    default: { // Euler-mode AMotor
+        double c = dof[0] >= 0 || dof[2] >= 0 ? amotor_cos_middle(j) : 1.0;
+        for (int a = 0; a < MAX_AXES; a++)
+            if (dof[a] >= 0) {
+                angle[dof[a]] = dJointGetAMotorAngle(j, a);
+                rate[dof[a]] = dJointGetAMotorAngleRate(j, a) / (a == 1 ? 1.0 : c);
+            }
+    }
+    }
+}
+
+// The net torques of one ODE joint's axes in its one torque call.
+static void add_joint_torques(const struct msyn_ode_joint *o, const double *torque)
+{
+    double t[MAX_AXES] = {0.0, 0.0, 0.0};
+    for (int a = 0; a < o->n_axes; a++)
+        if (o->dof[a] >= 0)
+            t[a] = torque[o->dof[a]];
+    switch (o->type) {
+    case dJointTypeHinge:
+        dJointAddHingeTorque(o->joint, t[0]);
+        break;
+    case dJointTypeUniversal:
+        dJointAddUniversalTorques(o->joint, t[0], t[1]);
+        break;
+    default:
+        dJointAddAMotorTorques(o->joint, t[0], t[1], t[2]);
+    }
+}
+
 int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
 {
-    int n = m->n_muscles, nj = m->n_joints;
-    for (int j = 0; j < nj; j++) {
-        s->joint_angle[j] = dJointGetHingeAngle(m->joints[j]);
-        s->joint_rate[j] = dJointGetHingeAngleRate(m->joints[j]);
+    int n = m->n_muscles, nj = m->n_joints, ng = m->n_ode_joints_;
+    for (int g = 0; g < ng; g++)
+        read_joint(&m->ode_joints_[g], s->joint_angle, s->joint_rate);
+    for (int j = 0; j < nj; j++)
         s->joint_torque[j] = 0.0;
-    }
     for (int i = 0; i < n; i++) {
         int j = m->muscle_joint[i];
         double sg = m->axis_sign[i];
@@ -261,8 +383,8 @@ int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
         s->torque[i] = o.torque;
         s->joint_torque[j] += sg * o.torque;
     }
-    for (int j = 0; j < nj; j++)
-        dJointAddHingeTorque(m->joints[j], s->joint_torque[j]);
+    for (int g = 0; g < ng; g++)
+        add_joint_torques(&m->ode_joints_[g], s->joint_torque);
     if (s->mode == MSYN_INPUT_EXCITATION) {
         if (s->factors.dt != dt) // a fixed step costs its exp() calls once
             s->factors = msyn_activation_factors(&m->activation, dt);

@@ -1,13 +1,29 @@
-// The muscle layer: Hill-type muscles bound to a host's ODE hinge joints.
-// A model (msyn_model) holds what is fixed after creation: parameters, joint
-// bindings, activation time constants, optionally a synergy matrix W. A state
-// (msyn_state) holds what changes: inputs, activations, time and the outputs of
-// the last msyn_apply. One model serves any number of states (rollouts).
+// The muscle layer: Hill-type muscles bound to rotational axes of a host's ODE
+// joints -- a hinge (axis 0), a universal (axes 0, 1) or an angular motor in
+// Euler mode (axes 0..2, e.g. beside a ball joint). A model (msyn_model) holds
+// what is fixed after creation: parameters, joint bindings, activation time
+// constants, optionally a synergy matrix W. A state (msyn_state) holds what
+// changes: inputs, activations, time and the outputs of the last msyn_apply.
+// One model serves any number of states (rollouts).
 //
 // Each step, before dWorldStep:  msyn_set_*(...); msyn_apply(model, state, dt);
-// msyn_apply reads every hinge's angle and rate, computes each muscle's force
-// from its activation at that instant, adds F r to the hinge with
-// dJointAddHingeTorque, then advances activation dynamics over dt.
+// msyn_apply reads every driven DOF's angle and rate, computes each muscle's
+// force from its activation at that instant, adds the net F r of every ODE
+// joint's axes in one call (dJointAddHingeTorque, dJointAddUniversalTorques or
+// dJointAddAMotorTorques), then advances activation dynamics over dt.
+//
+// Angles per joint type (q = axis_sign * the ODE angle of the muscle's axis):
+//   hinge      dJointGetHingeAngle / dJointGetHingeAngleRate
+//   universal  dJointGetUniversalAngle1/2 / dJointGetUniversalAngle1Rate/2Rate
+//   AMotor     dJointGetAMotorAngle: the Euler angle ODE computes inside
+//              dWorldStep, so it describes the pose at the start of the last
+//              step (one step old; 0 before the first step). Its rate is
+//              fresh: dJointGetAMotorAngleRate for axis 1; for axes 0 and 2
+//              ODE's rate is the relative angular velocity about the axis
+//              dual to the other two, which equals the Euler angle rate only at
+//              angle 1 = 0, so msyn divides it by cos(angle 1) (computed from
+//              the current axes). An AMotor in user mode is refused (ODE does
+//              not compute its angles).
 #ifndef MSYN_MUSCLE_LAYER_H
 #define MSYN_MUSCLE_LAYER_H
 
@@ -20,11 +36,12 @@
 
 #define MSYN_NAME_MAX 32
 
-/// One muscle: its host hinge, the sign of that hinge's axis, its parameters.
+/// One muscle: its host joint and axis, the sign of that axis, its parameters.
 typedef struct msyn_muscle_def {
     const char *name;      ///< unique, 1..31 characters
-    dJointID joint;        ///< host hinge joint (borrowed, never destroyed)
-    int axis_sign;         ///< +1 if a positive hinge angle is positive (flexion) for this DOF, else -1
+    dJointID joint;        ///< host joint: hinge, universal or Euler-mode AMotor (borrowed, never destroyed)
+    int axis_sign;         ///< +1 if a positive ODE angle of the axis is positive (flexion) for this DOF, else -1
+    int axis;              ///< which of the joint's angles: 0 for a hinge, 0..1 universal, 0..2 AMotor (default 0)
     double f0;             ///< maximum isometric force (N), > 0
     double l_opt;          ///< optimal fibre length (m), > 0
     double l_tendon;       ///< tendon length (m), >= 0
@@ -54,10 +71,14 @@ typedef struct msyn_model {
     msyn_mt_params *params;
     msyn_activation_params activation;
     double *W; ///< n_muscles x n_synergies, or NULL
-    int n_joints;            ///< distinct hinges driven
-    dJointID *joints;        ///< the distinct hinges, in order of first use
-    int *muscle_joint;       ///< index into joints for each muscle
+    int *axis;               ///< each muscle's axis on its joint
+    int n_joints;            ///< distinct DOF driven, (joint, axis) pairs in order of first use
+    dJointID *joints;        ///< the ODE joint of each DOF
+    int *joint_axis;         ///< the axis of each DOF on its joint
+    int *muscle_joint;       ///< index of each muscle's DOF (into joints, joint_axis)
     msyn_curve_tables tables; ///< tabulated curves every params[i].tables points to
+    int n_ode_joints_;       ///< distinct ODE joints (one read and one torque call each per step)
+    struct msyn_ode_joint *ode_joints_; ///< private to muscle_layer.c
 } msyn_model;
 
 /// How msyn_apply treats state->input.
@@ -76,9 +97,9 @@ typedef struct msyn_state {
     double *activation;     ///< a used for the forces of the last apply
     double *q, *qdot;       ///< DOF angle (rad) and rate seen by each muscle
     double *fiber_length, *fiber_velocity, *force, *torque; ///< outputs of the last apply
-    int n_joints;           ///< distinct hinges (as in the model)
-    double *joint_angle, *joint_rate; ///< each distinct hinge's raw angle and rate
-    double *joint_torque;   ///< net muscle torque added to each distinct hinge
+    int n_joints;           ///< distinct DOF (as in the model)
+    double *joint_angle, *joint_rate; ///< each DOF's raw ODE angle and rate (before axis_sign)
+    double *joint_torque;   ///< net muscle torque added about each DOF's ODE axis
     msyn_activation_step_factors factors; ///< eq. 11 decay factors for the last dt
     double *buf_;           ///< one block behind every array
 } msyn_state;
@@ -118,7 +139,7 @@ void msyn_set_excitations(msyn_state *state, const double *u);
 int msyn_set_synergy_coeffs(const msyn_model *model, msyn_state *state, const double *c,
                             msyn_input_mode mode);
 
-/// Compute forces from the hinges' angles and rates, add the torques, advance
+/// Compute forces from the DOF angles and rates, add the torques, advance
 /// activation dynamics by dt. MSYN_EDIVERGED (nothing added) on a non-finite value.
 int msyn_apply(const msyn_model *model, msyn_state *state, double dt);
 

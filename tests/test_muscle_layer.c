@@ -1,5 +1,8 @@
 // The muscle layer in ODE: torques felt by a held joint, a muscle-driven
-// elbow settling where torques balance, synergy inputs, and refused definitions.
+// elbow settling where torques balance, synergy inputs, and refused definitions;
+// per joint type (hinge, both universal axes, the three Euler axes of an AMotor
+// beside a ball joint) the held torque, the signs of angle and rate, and the
+// direction a positive torque accelerates the DOF.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -157,20 +160,336 @@ static void synergy_inputs(void **s)
     msyn_bench_arm_destroy(&arm);
 }
 
+// One free body on one rotational axis of a joint to the static world.
+typedef enum rig_kind { RIG_HINGE, RIG_UNIVERSAL, RIG_AMOTOR } rig_kind;
+
+typedef struct axis_rig {
+    dWorldID world;
+    dBodyID body;
+    dJointID joint;    // the joint the muscle is bound to (the AMotor for RIG_AMOTOR)
+    dJointID ball;     // RIG_AMOTOR: the ball joint holding the body's centre
+    dMass mass;
+    dVector3 e;        // the axis in world coordinates at the zero pose
+    int axis;
+} axis_rig;
+
+static const struct {
+    rig_kind kind;
+    int axis;
+    double e[3];
+} rig_axes[] = {{RIG_HINGE, 0, {0, -1, 0}},    {RIG_UNIVERSAL, 0, {1, 0, 0}},
+                {RIG_UNIVERSAL, 1, {0, 1, 0}}, {RIG_AMOTOR, 0, {1, 0, 0}},
+                {RIG_AMOTOR, 1, {0, 1, 0}},    {RIG_AMOTOR, 2, {0, 0, 1}}};
+enum { RIG_AXES = sizeof rig_axes / sizeof rig_axes[0] };
+
+// Rig k of rig_axes at the zero pose; held at 0 on every axis by stops if hold.
+static void rig_create(axis_rig *r, int k, int hold)
+{
+    dInitODE2(0);
+    r->world = dWorldCreate();
+    dWorldSetGravity(r->world, 0, 0, 0);
+    dWorldSetCFM(r->world, 0.0);
+    r->body = dBodyCreate(r->world);
+    dMassSetCapsuleTotal(&r->mass, 1.2, 3, 0.035, 0.27);
+    dBodySetMass(r->body, &r->mass);
+    r->axis = rig_axes[k].axis;
+    for (int i = 0; i < 3; i++)
+        r->e[i] = rig_axes[k].e[i];
+    r->ball = NULL;
+    // stop parameters of axis 0, 1, 2 (ODE's dParamX, dParamX2, dParamX3)
+    static const int lo[3] = {dParamLoStop, dParamLoStop2, dParamLoStop3},
+                     hi[3] = {dParamHiStop, dParamHiStop2, dParamHiStop3},
+                     cfm[3] = {dParamStopCFM, dParamStopCFM2, dParamStopCFM3};
+    void (*set_param)(dJointID, int, dReal) = NULL;
+    int n_axes = 0;
+    switch (rig_axes[k].kind) {
+    case RIG_HINGE:
+        r->joint = dJointCreateHinge(r->world, 0);
+        dJointAttach(r->joint, r->body, 0);
+        dJointSetHingeAnchor(r->joint, 0, 0, 0);
+        dJointSetHingeAxis(r->joint, 0, -1, 0);
+        set_param = dJointSetHingeParam, n_axes = 1;
+        break;
+    case RIG_UNIVERSAL:
+        r->joint = dJointCreateUniversal(r->world, 0);
+        dJointAttach(r->joint, r->body, 0);
+        dJointSetUniversalAnchor(r->joint, 0, 0, 0);
+        dJointSetUniversalAxis1(r->joint, 1, 0, 0);
+        dJointSetUniversalAxis2(r->joint, 0, 1, 0);
+        set_param = dJointSetUniversalParam, n_axes = 2;
+        break;
+    case RIG_AMOTOR:
+        r->ball = dJointCreateBall(r->world, 0);
+        dJointAttach(r->ball, r->body, 0);
+        dJointSetBallAnchor(r->ball, 0, 0, 0);
+        r->joint = dJointCreateAMotor(r->world, 0);
+        dJointAttach(r->joint, r->body, 0);
+        dJointSetAMotorMode(r->joint, dAMotorEuler);
+        dJointSetAMotorAxis(r->joint, 0, 1, 1, 0, 0); // axis 0 on body 1
+        dJointSetAMotorAxis(r->joint, 2, 2, 0, 0, 1); // axis 2 on body 2 (the world)
+        set_param = dJointSetAMotorParam, n_axes = 3;
+        break;
+    }
+    for (int a = 0; hold && a < n_axes; a++) {
+        set_param(r->joint, lo[a], 0.0);
+        set_param(r->joint, hi[a], 0.0);
+        set_param(r->joint, cfm[a], 0.0);
+    }
+}
+
+static void rig_destroy(axis_rig *r)
+{
+    dWorldDestroy(r->world);
+    dCloseODE();
+}
+
+// The body rotated by angle about the world axis e, at rest or spinning at w about e.
+static void rig_pose(axis_rig *r, const double *e, double angle, double w)
+{
+    dMatrix3 R;
+    dRFromAxisAndAngle(R, e[0], e[1], e[2], angle);
+    dBodySetRotation(r->body, R);
+    dBodySetPosition(r->body, 0, 0, 0);
+    dBodySetLinearVel(r->body, 0, 0, 0);
+    dBodySetAngularVel(r->body, w * e[0], w * e[1], w * e[2]);
+}
+
+// ODE computes an AMotor's Euler angles inside dWorldStep: a step at rest
+// (nothing moves, no force) makes the reported angles those of the set pose.
+static void rig_settle_angles(axis_rig *r)
+{
+    dVector3 w;
+    dCopyVector3(w, dBodyGetAngularVel(r->body));
+    dBodySetAngularVel(r->body, 0, 0, 0);
+    dWorldStep(r->world, 0.001);
+    dBodySetAngularVel(r->body, w[0], w[1], w[2]);
+    dBodySetTorque(r->body, 0, 0, 0);
+}
+
+static msyn_muscle_def rig_muscle(const axis_rig *r, int axis_sign)
+{
+    msyn_muscle_def d = msyn_default_muscle_def();
+    d.joint = r->joint;
+    d.axis = r->axis;
+    d.axis_sign = axis_sign;
+    d.l_rest = d.l_opt; // optimal length at q = q_rest = 0
+    return d;
+}
+
+// Held at 0 by the stops: the layer adds a F0 r about the axis (f_l(1) =
+// f_v(0) = 1, f_p(1) = 0) and the stops' reaction about the axis is -a F0 r.
+static void isometric_torque_every_axis(void **s)
+{
+    (void)s;
+    for (int k = 0; k < RIG_AXES; k++) {
+        axis_rig r;
+        rig_create(&r, k, 1);
+        dJointFeedback fb;
+        dJointSetFeedback(r.joint, &fb);
+        msyn_muscle_def d = rig_muscle(&r, 1);
+        char err[200];
+        msyn_model *model = make_model(&d, 1, err, sizeof err);
+        assert_non_null(model);
+        assert_int_equal(model->n_joints, 1);
+        assert_int_equal(model->joint_axis[0], r.axis);
+        msyn_state *st = msyn_state_create(model);
+        const double acts[] = {0.0, 0.25, 0.6, 1.0};
+        for (int i = 0; i < 4; i++) {
+            msyn_set_activations(st, &acts[i]);
+            assert_int_equal(msyn_apply(model, st, 0.001), 0);
+            double expect = acts[i] * d.f0 * d.moment_arm;
+            assert_true(fabs(st->torque[0] - expect) <= 1e-12 * fmax(1.0, expect));
+            assert_true(fabs(st->joint_torque[0] - expect) <= 1e-12 * fmax(1.0, expect));
+            const dReal *t = dBodyGetTorque(r.body); // what the layer added, about the axis
+            for (int c = 0; c < 3; c++)
+                assert_true(fabs(t[c] - expect * r.e[c]) <= 1e-12 * fmax(1.0, expect));
+            dWorldStep(r.world, 0.001);
+            double felt = -dCalcVectorDot3(fb.t1, r.e);
+            if (expect == 0.0)
+                assert_true(fabs(felt) < 1e-12);
+            else
+                assert_true(fabs(felt - expect) <= 1e-9 * expect);
+            assert_true(fabs(dCalcVectorLength3(dBodyGetAngularVel(r.body))) < 1e-9);
+        }
+        msyn_state_destroy(st);
+        msyn_model_destroy(model);
+        rig_destroy(&r);
+    }
+}
+
+// Rotated by +0.05 rad about the axis and spinning at +0.7 rad/s about it
+// (right-hand rule, body 1 against the world), every joint type reports ODE
+// angle +0.05 and rate +0.7; the muscle sees axis_sign times both.
+static void angle_and_rate_signs(void **s)
+{
+    (void)s;
+    for (int k = 0; k < RIG_AXES; k++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            axis_rig r;
+            rig_create(&r, k, 0);
+            msyn_muscle_def d = rig_muscle(&r, sg);
+            char err[200];
+            msyn_model *model = make_model(&d, 1, err, sizeof err);
+            assert_non_null(model);
+            msyn_state *st = msyn_state_create(model);
+            rig_pose(&r, r.e, 0.05, 0.7);
+            rig_settle_angles(&r);
+            assert_int_equal(msyn_apply(model, st, 0.001), 0);
+            assert_true(fabs(st->joint_angle[0] - 0.05) < 1e-12);
+            assert_true(fabs(st->joint_rate[0] - 0.7) < 1e-12);
+            assert_true(fabs(st->q[0] - sg * 0.05) < 1e-12);
+            assert_true(fabs(st->qdot[0] - sg * 0.7) < 1e-12);
+            msyn_state_destroy(st);
+            msyn_model_destroy(model);
+            rig_destroy(&r);
+        }
+}
+
+// Away from the zero pose (middle Euler angle 0.5 rad) the AMotor rates the
+// layer reports are the Euler angles' time derivatives: central differences of
+// ODE's own angles along the motion R(t) = exp(t [w]) R0.
+static void amotor_rate_is_euler_rate(void **s)
+{
+    (void)s;
+    const double w[3] = {0.9, -0.4, 1.3}, h = 1e-5;
+    msyn_muscle_def d[3];
+    axis_rig r;
+    rig_create(&r, 3, 0);
+    const char *names[3] = {"a0", "a1", "a2"};
+    for (int a = 0; a < 3; a++) {
+        d[a] = rig_muscle(&r, 1);
+        d[a].axis = a, d[a].name = names[a];
+    }
+    char err[200];
+    msyn_model *model = make_model(d, 3, err, sizeof err);
+    assert_non_null(model);
+    assert_int_equal(model->n_joints, 3);
+    msyn_state *st = msyn_state_create(model);
+    dMatrix3 R0, Rw, R;
+    dRFromEulerAngles(R0, 0.2, 0.5, -0.3); // a general pose, tilted about axis 1
+    double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    double angle[2][3];
+    for (int side = 0; side < 2; side++) {
+        dRFromAxisAndAngle(Rw, w[0], w[1], w[2], (side ? h : -h) * wn);
+        dMultiply0_333(R, Rw, R0);
+        dBodySetRotation(r.body, R);
+        dBodySetAngularVel(r.body, 0, 0, 0);
+        rig_settle_angles(&r);
+        for (int a = 0; a < 3; a++)
+            angle[side][a] = dJointGetAMotorAngle(r.joint, a);
+    }
+    dBodySetRotation(r.body, R0);
+    dBodySetAngularVel(r.body, 0, 0, 0);
+    rig_settle_angles(&r);
+    dBodySetAngularVel(r.body, w[0], w[1], w[2]);
+    assert_true(fabs(dJointGetAMotorAngle(r.joint, 1)) > 0.3); // away from the zero pose
+    assert_int_equal(msyn_apply(model, st, 0.001), 0);
+    for (int a = 0; a < 3; a++) {
+        double fd = (angle[1][a] - angle[0][a]) / (2 * h);
+        print_message("AMotor axis %d: rate %.9f, central difference %.9f\n", a, st->qdot[a], fd);
+        assert_true(fabs(st->qdot[a] - fd) < 1e-6);
+    }
+    // ODE's own rate for axis 0 misses the 1/cos(angle 1) factor off the zero pose
+    assert_true(fabs(dJointGetAMotorAngleRate(r.joint, 0) - st->qdot[0]) > 1e-3);
+    msyn_state_destroy(st);
+    msyn_model_destroy(model);
+    rig_destroy(&r);
+}
+
+// From rest, free to turn: after one step of a F0 r the DOF turns the positive
+// way at qdot = F0 r dt / I_e (I_e the inertia about the axis), whatever axis_sign.
+static void positive_torque_accelerates_positive(void **s)
+{
+    (void)s;
+    for (int k = 0; k < RIG_AXES; k++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            axis_rig r;
+            rig_create(&r, k, 0);
+            msyn_muscle_def d = rig_muscle(&r, sg);
+            char err[200];
+            msyn_model *model = make_model(&d, 1, err, sizeof err);
+            assert_non_null(model);
+            msyn_state *st = msyn_state_create(model);
+            rig_pose(&r, r.e, 0.0, 0.0);
+            const double a = 1.0, dt = 0.001;
+            msyn_set_activations(st, &a);
+            assert_int_equal(msyn_apply(model, st, dt), 0);
+            double tau = st->torque[0];
+            assert_true(fabs(tau - d.f0 * d.moment_arm) < 1e-12 * tau);
+            dWorldStep(r.world, dt);
+            dBodySetTorque(r.body, 0, 0, 0);
+            double I_e = 0;
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++)
+                    I_e += r.e[i] * r.mass.I[4 * i + j] * r.e[j];
+            assert_int_equal(msyn_apply(model, st, dt), 0); // reads the new rate
+            assert_true(st->qdot[0] > 0.0);
+            assert_true(fabs(st->qdot[0] - tau * dt / I_e) < 1e-6 * tau * dt / I_e);
+            msyn_state_destroy(st);
+            msyn_model_destroy(model);
+            rig_destroy(&r);
+        }
+}
+
+// Several axes of one joint: one model, every DOF read, the layer's torque is
+// the sum of each axis's net torque along its axis (one torque call per joint).
+static void several_axes_of_one_joint(void **s)
+{
+    (void)s;
+    axis_rig r;
+    rig_create(&r, 1, 0); // universal
+    msyn_muscle_def d[3];
+    for (int i = 0; i < 3; i++)
+        d[i] = rig_muscle(&r, 1);
+    d[0].name = "flexor", d[0].axis = 0;
+    d[1].name = "extensor", d[1].axis = 0, d[1].moment_arm = -0.02;
+    d[2].name = "abductor", d[2].axis = 1, d[2].axis_sign = -1;
+    char err[200];
+    msyn_model *model = make_model(d, 3, err, sizeof err);
+    assert_non_null(model);
+    assert_int_equal(model->n_joints, 2);
+    assert_int_equal(model->muscle_joint[1], 0);
+    assert_int_equal(model->muscle_joint[2], 1);
+    msyn_state *st = msyn_state_create(model);
+    const double a[3] = {0.5, 0.3, 0.8};
+    msyn_set_activations(st, a);
+    rig_pose(&r, r.e, 0.0, 0.0);
+    assert_int_equal(msyn_apply(model, st, 0.001), 0);
+    double t0 = (a[0] * d[0].moment_arm + a[1] * d[1].moment_arm) * d[0].f0;
+    double t1 = -a[2] * d[2].moment_arm * d[2].f0; // axis_sign -1
+    assert_true(fabs(st->joint_torque[0] - t0) < 1e-12 * fabs(t0));
+    assert_true(fabs(st->joint_torque[1] - t1) < 1e-12 * fabs(t1));
+    const dReal *t = dBodyGetTorque(r.body); // axis 1 along x, axis 2 along y
+    assert_true(fabs(t[0] - t0) < 1e-12 * fabs(t0));
+    assert_true(fabs(t[1] - t1) < 1e-12 * fabs(t1));
+    assert_true(fabs(t[2]) < 1e-12);
+    msyn_state_destroy(st);
+    msyn_model_destroy(model);
+    rig_destroy(&r);
+}
+
 static void refuses_bad_definitions(void **s)
 {
     (void)s;
     dInitODE2(0);
     dWorldID w = dWorldCreate();
     dBodyID b = dBodyCreate(w);
-    dJointID hinge = dJointCreateHinge(w, 0), slider = dJointCreateSlider(w, 0);
-    dJointAttach(hinge, b, 0);
-    dJointAttach(slider, b, 0);
+    dJointID hinge = dJointCreateHinge(w, 0), slider = dJointCreateSlider(w, 0),
+             fixed = dJointCreateFixed(w, 0), universal = dJointCreateUniversal(w, 0),
+             euler = dJointCreateAMotor(w, 0), user = dJointCreateAMotor(w, 0),
+             loose = dJointCreateHinge(w, 0);
+    dJointID attached[] = {hinge, slider, fixed, universal, euler, user};
+    for (int i = 0; i < 6; i++)
+        dJointAttach(attached[i], b, 0);
+    dJointSetAMotorMode(euler, dAMotorEuler);
+    dJointSetAMotorMode(user, dAMotorUser);
+    dJointSetAMotorNumAxes(user, 3);
+    enum { CASES = 16 };
     struct {
-        const char *field, *message;
+        const char *message;
         msyn_muscle_def d;
-    } cases[8];
-    for (int i = 0; i < 8; i++) {
+    } cases[CASES];
+    for (int i = 0; i < CASES; i++) {
         cases[i].d = msyn_default_muscle_def();
         cases[i].d.joint = hinge;
     }
@@ -182,7 +501,17 @@ static void refuses_bad_definitions(void **s)
     cases[5].d.joint = slider, cases[5].message = "not a hinge";
     cases[6].d.moment_arm = 0, cases[6].message = "moment_arm = 0";
     cases[7].d.axis_sign = 0, cases[7].message = "axis_sign 0";
-    for (int i = 0; i < 8; i++) {
+    cases[8].d.joint = fixed, cases[8].message = "not a hinge, universal or Euler-mode AMotor";
+    cases[9].d.axis = 1, cases[9].message = "axis 1 is outside 0..0 for a hinge";
+    cases[10].d.joint = universal, cases[10].d.axis = 2;
+    cases[10].message = "axis 2 is outside 0..1 for a universal";
+    cases[11].d.joint = universal, cases[11].d.axis = -1;
+    cases[11].message = "axis -1 is outside 0..1";
+    cases[12].d.joint = euler, cases[12].d.axis = 3, cases[12].message = "axis 3 is outside 0..2";
+    cases[13].d.joint = user, cases[13].message = "AMotor in user mode";
+    cases[14].d.joint = loose, cases[14].message = "joint is attached to no body";
+    cases[15].d.joint = slider, cases[15].message = "ODE joint type 3";
+    for (int i = 0; i < CASES; i++) {
         char err[200] = "";
         msyn_model *m = make_model(&cases[i].d, 1, err, sizeof err);
         assert_null(m);
@@ -216,6 +545,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(isometric_torque_feedback), cmocka_unit_test(elbow_settles_at_balance),
-        cmocka_unit_test(synergy_inputs), cmocka_unit_test(refuses_bad_definitions)};
+        cmocka_unit_test(synergy_inputs), cmocka_unit_test(isometric_torque_every_axis),
+        cmocka_unit_test(angle_and_rate_signs), cmocka_unit_test(amotor_rate_is_euler_rate),
+        cmocka_unit_test(positive_torque_accelerates_positive),
+        cmocka_unit_test(several_axes_of_one_joint), cmocka_unit_test(refuses_bad_definitions)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
