@@ -58,30 +58,8 @@ void msyn_curve_tables_free(msyn_curve_tables *t)
     }
 }
 
-static inline double hermite(const msyn_curve_lut *t, double x)
-{
-    double u = (x - t->lo) * t->inv_h;
-    int i = (int)u;
-    if (i >= t->n - 1)
-        i = t->n - 2;
-    double s = u - i, s2 = s * s, r = 1.0 - s;
-    return (1.0 + 2.0 * s) * r * r * t->y[i] + s * r * r * t->dy[i] +
-           s2 * (3.0 - 2.0 * s) * t->y[i + 1] - s2 * r * t->dy[i + 1];
-}
-
-double msyn_lut_fl(const msyn_curve_tables *t, double l)
-{
-    return l >= t->fl.lo && l <= t->fl.hi ? hermite(&t->fl, l) : fl_exact(l);
-}
-
-double msyn_lut_fp(const msyn_curve_tables *t, double l)
-{
-    if (l <= 1.0)
-        return 0.0;
-    return l <= t->fp.hi ? hermite(&t->fp, l) : fp_exact(l);
-}
-
-double msyn_lut_fv(const msyn_curve_tables *t, double v)
-{
-    return v >= t->fv.lo && v <= t->fv.hi ? hermite(&t->fv, v) : fv_exact(v);
-}
+// The external definitions of the header's inline look-ups.
+extern inline double msyn_lut_eval(const msyn_curve_lut *t, double x);
+extern inline double msyn_lut_fl(const msyn_curve_tables *t, double l);
+extern inline double msyn_lut_fp(const msyn_curve_tables *t, double l);
+extern inline double msyn_lut_fv(const msyn_curve_tables *t, double v);

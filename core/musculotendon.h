@@ -3,6 +3,8 @@
 // is given: r(q) = r (1 + s (q - q_r)), whose integral gives the length
 // l_mt = l_mtr - r [(q - q_r) + s (q - q_r)^2 / 2] (a muscle whose leverage
 // changes over the range of motion). Plain numbers in, plain numbers out.
+// The evaluation is inline definitions (C11; the external definitions are in
+// musculotendon.c): the muscle layer calls it per muscle per step.
 #ifndef MSYN_MUSCULOTENDON_H
 #define MSYN_MUSCULOTENDON_H
 
@@ -38,16 +40,52 @@ typedef struct msyn_mt_output {
 int msyn_mt_params_check(const msyn_mt_params *p, const char *name, char *err, size_t err_len);
 
 /// Moment arm r(q) (m).
-double msyn_moment_arm(const msyn_mt_params *p, double q);
+inline double msyn_moment_arm(const msyn_mt_params *p, double q)
+{
+    return p->moment_arm * (1.0 + p->moment_arm_slope * (q - p->q_rest));
+}
+
 /// Musculotendon length l_mt = l_mtr - r (q - q_r), l_mtr = l_mr + l_t (eqs. 3-5).
-double msyn_mt_length(const msyn_mt_params *p, double q);
+inline double msyn_mt_length(const msyn_mt_params *p, double q)
+{
+    double d = q - p->q_rest;
+    return p->l_rest + p->l_tendon - p->moment_arm * d * (1.0 + 0.5 * p->moment_arm_slope * d);
+}
+
 /// Fibre length l_m = l_mt - l_t (eq. 6).
-double msyn_fiber_length(const msyn_mt_params *p, double q);
+inline double msyn_fiber_length(const msyn_mt_params *p, double q)
+{
+    return msyn_mt_length(p, q) - p->l_tendon;
+}
+
 /// Fibre velocity dl_m/dt = -r(q) dq/dt (eq. 7).
-double msyn_fiber_velocity(const msyn_mt_params *p, double q, double qdot);
+inline double msyn_fiber_velocity(const msyn_mt_params *p, double q, double qdot)
+{
+    return -msyn_moment_arm(p, q) * qdot;
+}
+
 /// Fibre force F_m = [f_p + a f_l f_v] F0 (eq. 9) at length l_m, velocity dl_m/dt.
-double msyn_muscle_force(const msyn_mt_params *p, double a, double l_m, double dl_m);
+inline double msyn_muscle_force(const msyn_mt_params *p, double a, double l_m, double dl_m)
+{
+    double l = l_m / p->l_opt;
+    double v = dl_m / (p->v_max * p->l_opt);
+    if (p->tables && p->curves == MSYN_CURVES_DEGROOTE2016)
+        return (msyn_lut_fp(p->tables, l) +
+                a * msyn_lut_fl(p->tables, l) * msyn_lut_fv(p->tables, v)) * p->f0;
+    return (msyn_curve_fp(p->curves, l) +
+            a * msyn_curve_fl(p->curves, l) * msyn_curve_fv(p->curves, v)) * p->f0;
+}
+
 /// Everything at joint angle q, rate qdot and activation a; torque = F_m r(q) (eq. 8).
-msyn_mt_output msyn_mt_evaluate(const msyn_mt_params *p, double a, double q, double qdot);
+inline msyn_mt_output msyn_mt_evaluate(const msyn_mt_params *p, double a, double q, double qdot)
+{
+    msyn_mt_output o;
+    o.fiber_length = msyn_fiber_length(p, q);
+    double r = msyn_moment_arm(p, q);
+    o.fiber_velocity = -r * qdot;
+    o.force = msyn_muscle_force(p, a, o.fiber_length, o.fiber_velocity);
+    o.torque = o.force * r;
+    return o;
+}
 
 #endif

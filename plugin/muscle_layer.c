@@ -311,11 +311,16 @@ static double amotor_cos_middle(dJointID j)
     return dCalcVectorDot3(d0, a0);
 }
 
-// Angle and rate of every driven axis of one ODE joint into the DOF arrays.
-static void read_joint(const struct msyn_ode_joint *o, double *angle, double *rate)
+// Angle and rate of every driven axis of one ODE joint into the DOF arrays,
+// and its net torque back to 0.
+static void read_joint(const struct msyn_ode_joint *o, double *angle, double *rate,
+                       double *torque)
 {
     dJointID j = o->joint;
     const int *dof = o->dof;
+    for (int a = 0; a < o->n_axes; a++)
+        if (dof[a] >= 0)
+            torque[dof[a]] = 0.0;
     switch (o->type) {
     case dJointTypeHinge:
         angle[dof[0]] = dJointGetHingeAngle(j);
@@ -363,26 +368,33 @@ static void add_joint_torques(const struct msyn_ode_joint *o, const double *torq
 
 int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
 {
-    int n = m->n_muscles, nj = m->n_joints, ng = m->n_ode_joints_;
+    int n = m->n_muscles, ng = m->n_ode_joints_;
     for (int g = 0; g < ng; g++)
-        read_joint(&m->ode_joints_[g], s->joint_angle, s->joint_rate);
-    for (int j = 0; j < nj; j++)
-        s->joint_torque[j] = 0.0;
-    for (int i = 0; i < n; i++) {
+        read_joint(&m->ode_joints_[g], s->joint_angle, s->joint_rate, s->joint_torque);
+    // msyn_mt_evaluate for every muscle, in three passes of the same
+    // operations: short independent iterations that the CPU overlaps, where one
+    // long chain per muscle (angle -> length -> division -> curve look-up ->
+    // force -> torque) would keep it waiting.
+    const msyn_mt_params *p = m->params;
+    for (int i = 0; i < n; i++) { // eqs. 3-7: DOF angle, fibre length and velocity
         int j = m->muscle_joint[i];
         double sg = m->axis_sign[i];
         double q = sg * s->joint_angle[j], qd = sg * s->joint_rate[j];
-        msyn_mt_output o = msyn_mt_evaluate(&m->params[i], s->activation[i], q, qd);
-        if (!isfinite(o.torque))
-            return MSYN_EDIVERGED;
         s->q[i] = q;
         s->qdot[i] = qd;
-        s->fiber_length[i] = o.fiber_length;
-        s->fiber_velocity[i] = o.fiber_velocity;
-        s->force[i] = o.force;
-        s->torque[i] = o.torque;
-        s->joint_torque[j] += sg * o.torque;
+        s->fiber_length[i] = msyn_fiber_length(&p[i], q);
+        s->fiber_velocity[i] = msyn_fiber_velocity(&p[i], q, qd);
     }
+    for (int i = 0; i < n; i++) // eq. 9
+        s->force[i] = msyn_muscle_force(&p[i], s->activation[i], s->fiber_length[i],
+                                        s->fiber_velocity[i]);
+    for (int i = 0; i < n; i++) { // eq. 8
+        s->torque[i] = s->force[i] * msyn_moment_arm(&p[i], s->q[i]);
+        if (!isfinite(s->torque[i]))
+            return MSYN_EDIVERGED;
+    }
+    for (int i = 0; i < n; i++)
+        s->joint_torque[m->muscle_joint[i]] += m->axis_sign[i] * s->torque[i];
     for (int g = 0; g < ng; g++)
         add_joint_torques(&m->ode_joints_[g], s->joint_torque);
     if (s->mode == MSYN_INPUT_EXCITATION) {
