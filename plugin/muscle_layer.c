@@ -374,27 +374,30 @@ int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
     // msyn_mt_evaluate for every muscle, in three passes of the same
     // operations: short independent iterations that the CPU overlaps, where one
     // long chain per muscle (angle -> length -> division -> curve look-up ->
-    // force -> torque) would keep it waiting.
-    const msyn_mt_params *p = m->params;
+    // force -> torque) would keep it waiting. The state's arrays are disjoint
+    // slices of one block, so restrict is true.
+    const msyn_mt_params *restrict p = m->params;
+    const int *restrict dof = m->muscle_joint, *restrict sign = m->axis_sign;
+    const double *restrict angle = s->joint_angle, *restrict rate = s->joint_rate,
+                           *restrict act = s->activation;
+    double *restrict q = s->q, *restrict qd = s->qdot, *restrict l_m = s->fiber_length,
+                     *restrict dl_m = s->fiber_velocity, *restrict force = s->force,
+                     *restrict torque = s->torque, *restrict net = s->joint_torque;
     for (int i = 0; i < n; i++) { // eqs. 3-7: DOF angle, fibre length and velocity
-        int j = m->muscle_joint[i];
-        double sg = m->axis_sign[i];
-        double q = sg * s->joint_angle[j], qd = sg * s->joint_rate[j];
-        s->q[i] = q;
-        s->qdot[i] = qd;
-        s->fiber_length[i] = msyn_fiber_length(&p[i], q);
-        s->fiber_velocity[i] = msyn_fiber_velocity(&p[i], q, qd);
+        double sg = sign[i];
+        q[i] = sg * angle[dof[i]];
+        qd[i] = sg * rate[dof[i]];
+        l_m[i] = msyn_fiber_length(&p[i], q[i]);
+        dl_m[i] = msyn_fiber_velocity(&p[i], q[i], qd[i]);
     }
     for (int i = 0; i < n; i++) // eq. 9
-        s->force[i] = msyn_muscle_force(&p[i], s->activation[i], s->fiber_length[i],
-                                        s->fiber_velocity[i]);
+        force[i] = msyn_muscle_force(&p[i], act[i], l_m[i], dl_m[i]);
     for (int i = 0; i < n; i++) { // eq. 8
-        s->torque[i] = s->force[i] * msyn_moment_arm(&p[i], s->q[i]);
-        if (!isfinite(s->torque[i]))
+        torque[i] = force[i] * msyn_moment_arm(&p[i], q[i]);
+        if (!isfinite(torque[i]))
             return MSYN_EDIVERGED;
+        net[dof[i]] += sign[i] * torque[i];
     }
-    for (int i = 0; i < n; i++)
-        s->joint_torque[m->muscle_joint[i]] += m->axis_sign[i] * s->torque[i];
     for (int g = 0; g < ng; g++)
         add_joint_torques(&m->ode_joints_[g], s->joint_torque);
     if (s->mode == MSYN_INPUT_EXCITATION) {
