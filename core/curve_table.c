@@ -15,8 +15,10 @@ static int build(msyn_curve_lut *t, double lo, double hi, double (*f)(double),
     t->lo = lo;
     t->hi = lo + (t->n - 1) * h;
     t->inv_h = KNOTS_PER_UNIT;
-    t->y = malloc(sizeof(double) * (size_t)t->n);
-    t->dy = malloc(sizeof(double) * (size_t)t->n);
+    // one zero knot past hi: at x = hi the look-up takes interval n - 1 with
+    // s = 0, where the weights of the knot past the end are exactly 0
+    t->y = malloc(sizeof(double) * (size_t)(t->n + 1));
+    t->dy = malloc(sizeof(double) * (size_t)(t->n + 1));
     if (!t->y || !t->dy)
         return MSYN_ENOMEM;
     for (int i = 0; i < t->n; i++) {
@@ -24,6 +26,7 @@ static int build(msyn_curve_lut *t, double lo, double hi, double (*f)(double),
         t->y[i] = f(x);
         t->dy[i] = df(x) * h;
     }
+    t->y[t->n] = t->dy[t->n] = 0.0;
     return 0;
 }
 

@@ -14,7 +14,7 @@
 typedef struct msyn_curve_lut {
     double lo, hi, inv_h;
     int n;
-    double *y, *dy; ///< values and derivatives times h at the knots
+    double *y, *dy; ///< values and derivatives times h at the n knots, then one zero knot
 } msyn_curve_lut;
 
 /// The tables one model shares among its muscles.
@@ -26,13 +26,12 @@ typedef struct msyn_curve_tables {
 int msyn_curve_tables_build(msyn_curve_tables *t);
 /// Free the tables.
 void msyn_curve_tables_free(msyn_curve_tables *t);
-/// Cubic Hermite interpolation of one table at x inside [lo, hi].
+/// Cubic Hermite interpolation of one table at x inside [lo, hi] (x = hi
+/// reads the zero knot past the end with weight 0).
 inline double msyn_lut_eval(const msyn_curve_lut *t, double x)
 {
     double u = (x - t->lo) * t->inv_h;
     int i = (int)u;
-    if (i >= t->n - 1)
-        i = t->n - 2;
     double s = u - i, s2 = s * s, r = 1.0 - s;
     return (1.0 + 2.0 * s) * r * r * t->y[i] + s * r * r * t->dy[i] +
            s2 * (3.0 - 2.0 * s) * t->y[i + 1] - s2 * r * t->dy[i + 1];

@@ -31,6 +31,10 @@ static void table_matches_exact(void **s)
     // exact at knots, in particular at the reference points
     assert_true(msyn_lut_fl(&t, 1.0) == 1.0);
     assert_true(msyn_lut_fv(&t, 0.0) == 1.0);
+    // the last knot of each table (x = hi) is its exact value too
+    assert_true(msyn_lut_fl(&t, t.fl.hi) == msyn_curve_fl(MSYN_CURVES_DEGROOTE2016, t.fl.hi));
+    assert_true(msyn_lut_fp(&t, t.fp.hi) == msyn_curve_fp(MSYN_CURVES_DEGROOTE2016, t.fp.hi));
+    assert_true(msyn_lut_fv(&t, t.fv.hi) == msyn_curve_fv(MSYN_CURVES_DEGROOTE2016, t.fv.hi));
     msyn_curve_tables_free(&t);
 }
 
