@@ -291,17 +291,7 @@ void msyn_character_near_callback(void *data, dGeomID a, dGeomID b)
 
 double msyn_character_stop_violation(const msyn_character *c)
 {
-    const msyn_skeleton *sk = c->skeleton;
-    double worst = 0.0;
-    for (int d = MSYN_SK_ROOT_DOF; d < sk->n_dof; d++) {
-        dJointID h = sk->dof_joint[d];
-        double q = dJointGetHingeAngle(h);
-        double lo = dJointGetHingeParam(h, dParamLoStop), hi = dJointGetHingeParam(h, dParamHiStop);
-        double v = q < lo ? lo - q : q > hi ? q - hi : 0.0;
-        if (v > worst)
-            worst = v;
-    }
-    return worst;
+    return msyn_skeleton_stop_violation(c->skeleton);
 }
 
 int msyn_character_motion_twin(msyn_character_motion *m, const msyn_twin *tw, char *err, size_t n)

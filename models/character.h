@@ -127,7 +127,8 @@ int msyn_character_after_step(msyn_character *c, char *err, size_t err_len);
 int msyn_character_near(dGeomID a, dGeomID b);
 /// A dSpaceCollide callback doing only msyn_character_near (data unused).
 void msyn_character_near_callback(void *data, dGeomID a, dGeomID b);
-/// How far (rad) the skeleton's hinges are past their stops now, the worst one.
+/// How far (rad) the skeleton's hinges are past their stops now, the worst one
+/// (msyn_skeleton_stop_violation).
 double msyn_character_stop_violation(const msyn_character *c);
 
 MSYN_END_DECLS

@@ -414,6 +414,25 @@ void msyn_skeleton_from_frame(const msyn_skeleton *sk, const double f[3], int is
         out[k] += sk->frame_origin[k];
 }
 
+double msyn_skeleton_stop_violation(const msyn_skeleton *sk)
+{
+    double worst = 0.0;
+    for (int d = MSYN_SK_ROOT_DOF; d < sk->n_dof; d++) {
+        dJointID j = sk->dof_joint[d];
+        if (!dJointIsEnabled(j))
+            continue;
+        int b = sk->dof_body[d], first = d;
+        while (first > MSYN_SK_ROOT_DOF && sk->dof_body[first - 1] == b)
+            first--;
+        double lo = sk->spec[b].lo[d - first], hi = sk->spec[b].hi[d - first];
+        if (sk->kinematic[d])
+            lo = fmin(lo, sk->q_target[d]), hi = fmax(hi, sk->q_target[d]);
+        double q = dJointGetHingeAngle(j), v = q < lo ? lo - q : q > hi ? q - hi : 0.0;
+        worst = fmax(worst, v);
+    }
+    return worst;
+}
+
 double msyn_skeleton_total_mass(const msyn_skeleton *sk)
 {
     double m = 0;

@@ -160,6 +160,11 @@ void msyn_skeleton_to_frame(const msyn_skeleton *sk, const double world[3], int 
 /// A point (or direction) of the skeleton's frame in the world.
 void msyn_skeleton_from_frame(const msyn_skeleton *sk, const double frame[3], int is_vector,
                               double out[3]);
+/// How far (rad) the worst hinge is past its range of motion now: the table's
+/// lo..hi, widened for a kinematic DOF to its target (the recording itself may
+/// leave the range); hinges ODE has disabled (between two posed kinematic
+/// bodies) do not count.
+double msyn_skeleton_stop_violation(const msyn_skeleton *sk);
 /// Total mass of every ODE body (segments and links), kg.
 double msyn_skeleton_total_mass(const msyn_skeleton *sk);
 /// Choose the stepper and QuickStep's sweeps (>= 1; with MSYN_STEPPER_STEP, <= 0

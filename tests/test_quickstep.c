@@ -33,19 +33,7 @@ static void after_step(void *ctx)
     probe *p = ctx;
     msyn_skeleton *sk = p->sk;
     p->steps++;
-    for (int d = MSYN_SK_ROOT_DOF; d < sk->n_dof; d++) {
-        dJointID j = sk->dof_joint[d];
-        if (!dJointIsEnabled(j)) // between two posed kinematic bodies: the data itself
-            continue;
-        int b = sk->dof_body[d], first = d;
-        while (first > MSYN_SK_ROOT_DOF && sk->dof_body[first - 1] == b)
-            first--;
-        double lo = sk->spec[b].lo[d - first], hi = sk->spec[b].hi[d - first];
-        if (sk->kinematic[d])
-            lo = fmin(lo, sk->q_target[d]), hi = fmax(hi, sk->q_target[d]);
-        double q = dJointGetHingeAngle(j), v = q < lo ? lo - q : q > hi ? q - hi : 0.0;
-        p->worst_deg = fmax(p->worst_deg, v * 180.0 / M_PI);
-    }
+    p->worst_deg = fmax(p->worst_deg, msyn_skeleton_stop_violation(sk) * 180.0 / M_PI);
 }
 
 static int run(msyn_skel_throw *s, msyn_stepper stepper, double *q, probe *p)
