@@ -187,7 +187,7 @@ int main(int argc, char **argv)
         if (!(g.who[c] = msyn_character_create(&def, err, sizeof err)))
             return fprintf(stderr, "game: character %d: %s\n", c + 1, err), 1;
     }
-    // Boxes in the way of characters 1 and 3 (on their recorded landing), and a stack.
+    // Boxes in the way of characters 1 and 3 (on their recorded landing), three in the open.
     double box[BOXES][3] = {{0}, {0}, {1.5, 0, 0}, {1.5, 0, 0.6}, {-1.0, 0, 0.3}};
     for (int i = 0; i < 2; i++) {
         msyn_skel_throw_result r;
