@@ -1,5 +1,6 @@
 #include "bench_arm.h"
 #include "errors.h"
+#include "ode_world.h"
 
 #include <math.h>
 
@@ -14,8 +15,7 @@ const double msyn_bench_limit_deg[MSYN_BENCH_LINKS][2] = {{-60, 170}, {0, 150}, 
 
 int msyn_bench_arm_create(msyn_bench_arm *arm)
 {
-    dInitODE2(0);
-    arm->world = dWorldCreate();
+    arm->world = msyn_world_create(&arm->threading);
     if (!arm->world)
         return MSYN_ENOMEM;
     dWorldSetGravity(arm->world, 0, 0, -gravity);
@@ -44,10 +44,9 @@ int msyn_bench_arm_create(msyn_bench_arm *arm)
 
 void msyn_bench_arm_destroy(msyn_bench_arm *arm)
 {
-    if (arm->world)
-        dWorldDestroy(arm->world);
+    msyn_world_destroy(arm->world, arm->threading);
     arm->world = 0;
-    dCloseODE();
+    arm->threading = 0;
 }
 
 void msyn_bench_arm_set_pose(msyn_bench_arm *arm, const double q[MSYN_BENCH_LINKS],

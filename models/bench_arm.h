@@ -17,16 +17,18 @@ extern const double msyn_bench_shoulder_height;
 /// Hinge stops (deg), low and high, per joint.
 extern const double msyn_bench_limit_deg[MSYN_BENCH_LINKS][2];
 
-/// A bench arm in its own ODE world (owned by this struct).
+/// A bench arm in its own ODE world (owned by this struct, with its own step
+/// threading implementation: arms can be stepped on different threads at once).
 typedef struct msyn_bench_arm {
     dWorldID world;
+    dThreadingImplementationID threading; ///< the world's (see ode_world.h)
     dBodyID body[MSYN_BENCH_LINKS];   ///< upper arm, forearm, hand
     dJointID joint[MSYN_BENCH_LINKS]; ///< shoulder, elbow, wrist hinges
 } msyn_bench_arm;
 
-/// Build the arm hanging at rest (calls dInitODE2); 0 or MSYN_ENOMEM.
+/// Build the arm hanging at rest (its world from msyn_world_create); 0 or MSYN_ENOMEM.
 int msyn_bench_arm_create(msyn_bench_arm *arm);
-/// Destroy the world and its bodies (and dCloseODE).
+/// Destroy the world and its bodies (msyn_world_destroy).
 void msyn_bench_arm_destroy(msyn_bench_arm *arm);
 /// Place the links at hinge angles q (rad) and rates qd (rad/s, NULL for zero).
 void msyn_bench_arm_set_pose(msyn_bench_arm *arm, const double q[MSYN_BENCH_LINKS],

@@ -1,4 +1,5 @@
 #include "contact.h"
+#include "ode_world.h"
 
 #include <math.h>
 #include <string.h>
@@ -27,6 +28,8 @@ int msyn_contacts_init(msyn_contacts *c, dWorldID world, dSpaceID space,
                          def->soft_erp, def->soft_cfm);
     if (def->max_contacts < 1 || def->max_contacts > 32)
         return msyn_fail(err, n, MSYN_EINVAL, "max contacts %d is outside 1..32", def->max_contacts);
+    if (msyn_ode_thread_init()) // collision caches, in ODE builds that keep them per thread
+        return msyn_fail(err, n, MSYN_ENOMEM, "contacts: out of memory for ODE's thread data");
     c->world = world;
     c->space = space;
     c->def = *def;

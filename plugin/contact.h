@@ -38,7 +38,9 @@ typedef struct msyn_contacts {
 
 /// mu 0.8, no bounce (bounce velocity 0.1 m/s), ERP 0.2, CFM 1e-5, 8 contacts a pair.
 msyn_contact_def msyn_default_contact_def(void);
-/// Validate def and make the joint group; 0 or MSYN_EINVAL/MSYN_ENOMEM with a message.
+/// Validate def and make the joint group, and ODE's per-thread collision data
+/// for the calling thread (msyn_ode_thread_init: collide on the thread that
+/// calls this, or call that there); 0 or MSYN_EINVAL/MSYN_ENOMEM with a message.
 int msyn_contacts_init(msyn_contacts *c, dWorldID world, dSpaceID space,
                        const msyn_contact_def *def, char *err, size_t err_len);
 /// Destroy the joint group (the world and space are untouched).

@@ -1,4 +1,5 @@
 #include "skeleton.h"
+#include "ode_world.h"
 #include "rotation.h"
 
 #include <math.h>
@@ -68,9 +69,7 @@ void msyn_skeleton_destroy(msyn_skeleton *sk)
             if (sk->geom[b])
                 dGeomDestroy(sk->geom[b]);
     if (sk->own_world) {
-        if (sk->world)
-            dWorldDestroy(sk->world);
-        dCloseODE();
+        msyn_world_destroy(sk->world, sk->threading);
     } else if (sk->node_body) {
         for (int i = 0; i < sk->n_nodes; i++)
             if (sk->node_body[i])
@@ -137,9 +136,12 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
     if (def->world) {
         sk->world = def->world;
     } else {
-        dInitODE2(0);
+        sk->world = msyn_world_create(&sk->threading);
+        if (!sk->world) {
+            msyn_skeleton_destroy(sk);
+            return msyn_fail(err, n, MSYN_ENOMEM, "skeleton: out of memory for its ODE world"), NULL;
+        }
         sk->own_world = 1;
-        sk->world = dWorldCreate();
         dWorldSetGravity(sk->world, 0, 0, -def->gravity);
     }
     static const char *const root_dof[6] = {"root_tx", "root_ty", "root_tz",

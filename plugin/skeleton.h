@@ -77,6 +77,7 @@ typedef struct msyn_skeleton {
     msyn_body_spec *spec;   ///< copy of the table
     dWorldID world;
     int own_world;
+    dThreadingImplementationID threading; ///< the owned world's own (see ode_world.h), else 0
     dBodyID *body;          ///< n_bodies segment bodies
     dBodyID *node_body;     ///< n_nodes ODE bodies (segments first, then links): for snapshots
     dJointID *dof_joint;    ///< n_dof: the hinge of each DOF (0 for the root's six)
