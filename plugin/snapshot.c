@@ -13,7 +13,6 @@ struct msyn_snapshot {
     dBodyID *bodies;
     body_record *rec;
     msyn_state *state; // NULL when no model was given
-    unsigned long seed;
 };
 
 msyn_snapshot *msyn_snapshot_create(const dBodyID *bodies, int n, const msyn_model *model)
@@ -49,7 +48,6 @@ void msyn_snapshot_save(msyn_snapshot *s, const msyn_state *state)
         copy3(r->torque, dBodyGetTorque(b));
         r->enabled = dBodyIsEnabled(b);
     }
-    s->seed = dRandGetSeed();
     if (state && s->state)
         msyn_state_copy(s->state, state);
     // dBodySetQuaternion renormalises, which can move the last bit: put the
@@ -74,7 +72,6 @@ void msyn_snapshot_restore(const msyn_snapshot *s, msyn_state *state)
         else
             dBodyDisable(b);
     }
-    dRandSetSeed(s->seed);
     if (state && s->state)
         msyn_state_copy(state, s->state);
 }

@@ -1,8 +1,18 @@
 // World snapshot/restore: every listed body's position, quaternion, linear and
-// angular velocity, force/torque accumulators and enabled flag, ODE's random
-// seed, and a muscle state. Restoring and re-stepping reproduces a trajectory
-// bit for bit (ODE's dWorldStep keeps no other state between steps; keep
-// auto-disable off, whose counters ODE does not expose).
+// angular velocity, force/torque accumulators and enabled flag, and a muscle
+// state. Restoring and re-stepping with dWorldStep reproduces a trajectory bit
+// for bit (dWorldStep keeps no other state between steps; keep auto-disable
+// off, whose counters ODE does not expose).
+//
+// ODE's random seed is deliberately not part of a snapshot. In ODE 0.16 the
+// only stepping code that draws from ODE's random generator is dWorldQuickStep
+// (it shuffles the constraint rows every 8th SOR iteration, quickstep.cpp);
+// dWorldStep, the LCP solver and collision do not (lcp.cpp and ode.cpp draw
+// only in their self-tests). That generator is one process-wide seed shared by
+// every world and thread, so setting it from a snapshot would change what
+// other worlds' QuickSteps draw, and still not make this world's QuickStep
+// reproducible while another thread draws from it. Rollouts meant to be
+// reproduced step with dWorldStep, as the whole library does.
 #ifndef MSYN_SNAPSHOT_H
 #define MSYN_SNAPSHOT_H
 
