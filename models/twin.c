@@ -311,12 +311,15 @@ static int simulate(msyn_twin *tw, msyn_skeleton *sk, char *err, size_t n)
     dJointID flex[3];
     for (int j = 0; j < 3; j++)
         flex[j] = msyn_skeleton_hinge(sk, msyn_skeleton_flexion_dofs[j]);
-    static msyn_param_set ps;
-    msyn_param_set_copy(&ps, &tw->truth);
-    if (!rc)
-        rc = msyn_param_set_bind(&ps, msyn_arm_dof_names, flex, 3, err, n);
+    msyn_param_set *ps = malloc(sizeof *ps); // large (64 muscles): not on the stack
+    if (!rc && !ps)
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "twin: out of memory");
     if (!rc) {
-        msyn_model_def md = msyn_param_set_model_def(&ps);
+        msyn_param_set_copy(ps, &tw->truth);
+        rc = msyn_param_set_bind(ps, msyn_arm_dof_names, flex, 3, err, n);
+    }
+    if (!rc) {
+        msyn_model_def md = msyn_param_set_model_def(ps);
         model = msyn_model_create(&md, err, n);
         st = model ? msyn_state_create(model) : NULL;
         if (!st)
@@ -356,6 +359,7 @@ static int simulate(msyn_twin *tw, msyn_skeleton *sk, char *err, size_t n)
     }
     msyn_state_destroy(st);
     msyn_model_destroy(model);
+    free(ps);
     free(kq), free(kqd), free(tk), free(ts), free(col), free(yq), free(yd), free(ut), free(uv);
     return rc;
 }
