@@ -20,6 +20,7 @@
 #include "ode_world.h"
 #include "skeleton_table.h"
 #include "throw_sim.h"
+#include "twin.h"
 
 enum { THREADS = 8, PER_THREAD = 16, ROLLOUTS = THREADS * PER_THREAD, T = 81, N = 3 };
 
@@ -211,6 +212,76 @@ static void threaded_rollouts_equal_serial_ones_bitwise(void **state)
     free(threaded);
 }
 
+// A small recorded twin (its own skeleton simulation, BVH reading, EMG).
+static msyn_twin_def small_twin(void)
+{
+    msyn_twin_def d = msyn_default_twin_def();
+    d.seed = 7, d.n_throws = 4, d.duration = 1.2;
+    return d;
+}
+
+enum { TWINS = 4 };
+typedef struct twin_job {
+    pthread_barrier_t *go;
+    msyn_twin tw;
+    int rc;
+} twin_job;
+
+static void *make_twin(void *arg)
+{
+    twin_job *j = arg;
+    msyn_twin_def d = small_twin();
+    char err[256];
+    pthread_barrier_wait(j->go);
+    j->rc = msyn_twin_make(&d, &j->tw, err, sizeof err);
+    return NULL;
+}
+
+static void twins_made_at_once_equal_one_made_alone(void **state)
+{
+    (void)state;
+    msyn_twin_def d = small_twin();
+    msyn_twin *alone = calloc(1, sizeof *alone);
+    twin_job *job = calloc(TWINS, sizeof *job);
+    assert_non_null(alone);
+    assert_non_null(job);
+    char err[256];
+    assert_int_equal(msyn_twin_make(&d, alone, err, sizeof err), 0);
+    pthread_barrier_t go;
+    assert_int_equal(pthread_barrier_init(&go, NULL, TWINS), 0);
+    pthread_t tid[TWINS];
+    for (int t = 0; t < TWINS; t++) {
+        job[t].go = &go;
+        assert_int_equal(pthread_create(&tid[t], NULL, make_twin, &job[t]), 0);
+    }
+    for (int t = 0; t < TWINS; t++)
+        pthread_join(tid[t], NULL);
+    pthread_barrier_destroy(&go);
+    size_t n_emg = sizeof(double) * (size_t)alone->n_emg * MSYN_TWIN_MUSCLES;
+    size_t n_q = sizeof(double) * 3 * (size_t)alone->n_target;
+    size_t n_k = sizeof(double) * (size_t)alone->n_target * (size_t)alone->n_dof;
+    for (int t = 0; t < TWINS; t++) {
+        const msyn_twin *tw = &job[t].tw;
+        assert_int_equal(job[t].rc, 0);
+        assert_int_equal(tw->n_emg, alone->n_emg);
+        assert_int_equal(tw->n_target, alone->n_target);
+        assert_int_equal(tw->n_dof, alone->n_dof);
+        assert_memory_equal(tw->emg, alone->emg, n_emg);
+        assert_memory_equal(tw->target_clean, alone->target_clean, n_q);
+        assert_memory_equal(tw->target, alone->target, n_q);
+        assert_memory_equal(tw->kinematics, alone->kinematics, n_k);
+        msyn_twin_free(&job[t].tw);
+    }
+    // the simulated arm moved: the recording is not a constant
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < alone->n_target; k++)
+        lo = fmin(lo, alone->target_clean[3 * k + 1]), hi = fmax(hi, alone->target_clean[3 * k + 1]);
+    assert_true(hi - lo > 0.1);
+    msyn_twin_free(alone);
+    free(alone);
+    free(job);
+}
+
 // The library's ODE references nest and may be taken and dropped from many
 // threads at once: ODE stays initialised while any is held.
 static void *init_close(void *arg)
@@ -258,6 +329,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(threaded_rollouts_equal_serial_ones_bitwise),
+        cmocka_unit_test(twins_made_at_once_equal_one_made_alone),
         cmocka_unit_test(world_create_destroy_from_many_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
