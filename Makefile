@@ -5,6 +5,7 @@
 #   make bench        benchmarks, figures in build/bench.json
 #   make install PREFIX=/usr/local
 #   make SANITIZE=1 test   the same tests under ASan + UBSan (objects in build/san/)
+#   make TSAN=1 test   the same tests under ThreadSanitizer (objects in build/tsan/)
 #   make fuzz         libFuzzer harnesses (clang, ASan + UBSan), FUZZ_SECONDS each
 #   make valgrind     msyn demo and msyn simulate under valgrind --leak-check=full
 #   make clean
@@ -22,6 +23,14 @@ BUILD    := build
 ifeq ($(SANITIZE),1)
 BUILD    := build/san
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+endif
+
+# ThreadSanitizer (make TSAN=1 test): the library, CLI and tests instrumented;
+# tests/tsan.supp silences reports inside third-party libraries only.
+ifeq ($(TSAN),1)
+BUILD    := build/tsan
+SANFLAGS := -fsanitize=thread -fno-omit-frame-pointer
+export TSAN_OPTIONS := suppressions=$(CURDIR)/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1
 endif
 
 CC       ?= cc
