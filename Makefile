@@ -31,6 +31,9 @@ ifeq ($(TSAN),1)
 BUILD    := build/tsan
 SANFLAGS := -fsanitize=thread -fno-omit-frame-pointer
 export TSAN_OPTIONS := suppressions=$(CURDIR)/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1
+# OpenBLAS's spinning worker threads (uninstrumented, so TSan sees nothing in
+# them) make the NMF tests ~30x slower under TSan: one BLAS thread.
+export OPENBLAS_NUM_THREADS := 1
 endif
 
 CC       ?= cc
