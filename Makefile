@@ -6,6 +6,7 @@
 #   make bench        benchmarks, figures in build/bench.json
 #   make install PREFIX=/usr/local
 #   make SANITIZE=1 test   the same tests under ASan + UBSan (objects in build/san/)
+#   make TSAN=1 test   the same tests under ThreadSanitizer (objects in build/tsan/)
 #   make fuzz         libFuzzer harnesses (clang, ASan + UBSan), FUZZ_SECONDS each
 #   make valgrind     msyn demo and msyn simulate under valgrind --leak-check=full
 #   make clean
@@ -26,6 +27,17 @@ BUILD    := build
 ifeq ($(SANITIZE),1)
 BUILD    := build/san
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+endif
+
+# ThreadSanitizer (make TSAN=1 test): the library, CLI and tests instrumented;
+# tests/tsan.supp silences reports inside third-party libraries only.
+ifeq ($(TSAN),1)
+BUILD    := build/tsan
+SANFLAGS := -fsanitize=thread -fno-omit-frame-pointer
+export TSAN_OPTIONS := suppressions=$(CURDIR)/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1
+# OpenBLAS's spinning worker threads (uninstrumented, so TSan sees nothing in
+# them) make the NMF tests ~30x slower under TSan: one BLAS thread.
+export OPENBLAS_NUM_THREADS := 1
 endif
 
 CC       ?= cc

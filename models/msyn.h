@@ -44,6 +44,7 @@ MSYN_END_DECLS
 #include "contact.h"
 #include "kinematic_drive.h"
 #include "muscle_layer.h"
+#include "ode_world.h"
 #include "param_file.h"
 #include "pipeline.h"
 #include "scene.h"
