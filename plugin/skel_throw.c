@@ -196,6 +196,9 @@ static int copy_def(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *er
     if (!s->sk || !def->params || !def->W || !def->C || !def->target_time || !def->target ||
         !def->flexion_dofs || !def->dof_names || !def->hand)
         return msyn_fail(err, n, MSYN_EINVAL, "throw: incomplete definition");
+    if (!s->sk->own_world) // the fit steps the world: never a host's
+        return msyn_fail(err, n, MSYN_EINVAL, "throw: the skeleton must own its world (world 0 "
+                         "at creation): the fit steps it; in a host's world use a character");
     int M = s->n_muscles = def->params->n_muscles;
     if (N < 1 || N > MSYN_ST_NMAX || nt < 3 || M < 1)
         return msyn_fail(err, n, MSYN_EINVAL, "throw: %d synergies (1..%d), %d samples (>= 3), "

@@ -40,7 +40,7 @@ enum {
 /// What a throw is made of. Arrays are copied (the kinematics too); the
 /// skeleton passes to the throw (freed with it).
 typedef struct msyn_skel_throw_def {
-    msyn_skeleton *skeleton;         ///< built
+    msyn_skeleton *skeleton;         ///< built in its own world (msyn_skeleton_create_default(.., 0, ..)): the fit steps it
     const char *const *flexion_dofs; ///< the skeleton's 3 muscle-driven DOF: shoulder, elbow, wrist flexion
     const char *hand;                ///< the skeleton's body that holds the ball
     const msyn_param_set *params;    ///< the muscles (their count is the model's), joints named dof_names

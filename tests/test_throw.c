@@ -138,6 +138,13 @@ static void two_throws_at_once(void **s)
     d.n_target = 3, d.hand = "no_hand";
     assert_int_equal(msyn_skel_throw_init(a, &d, err, sizeof err), MSYN_EINVAL);
     assert_non_null(strstr(err, "no_hand"));
+    // a skeleton in a host's world: the fit would step it, so it is refused
+    dWorldID host = dWorldCreate();
+    d.skeleton = msyn_skeleton_create_default(1.86, 72.0, host, err, sizeof err);
+    d.hand = "r_hand";
+    assert_int_equal(msyn_skel_throw_init(a, &d, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "own its world"));
+    dWorldDestroy(host);
     free(a), free(b), free(r);
 }
 
