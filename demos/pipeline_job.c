@@ -352,8 +352,10 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
             snprintf(title[j], sizeof title[j], "c%d(t)", j + 1);
             p[j] = (msyn_panel){title[j], "time (s)", "c", ser + 2 * j, 2};
         }
-        rc = msyn_plot_lines(msyn_cli_path(path, sizeof path, job->out, "coefficients.png"), 900,
-                             220 * np + 60, p, np, 1, err, sizeof err);
+        // two columns: in one, five stacked panels shrank PLplot's text to unreadable
+        int rows = (np + 1) / 2;
+        rc = msyn_plot_lines(msyn_cli_path(path, sizeof path, job->out, "coefficients.png"), 1400,
+                             360 * rows + 60, p, np, np > 1 ? 2 : 1, err, sizeof err);
     }
     // fig. 7: W, one bar panel per synergy
     if (!rc && in->ci.W_all) {
