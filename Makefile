@@ -228,7 +228,8 @@ install: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
 STAGE := $(abspath $(BUILD))/stage
 STAGE_PC = PKG_CONFIG_PATH=$(STAGE)$(PREFIX)/lib/pkgconfig pkg-config \
 	  --define-variable=prefix=$(STAGE)$(PREFIX)
-$(BUILD)/stage.stamp: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn $(PUBLIC_HEADERS)
+$(BUILD)/stage.stamp: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn $(PUBLIC_HEADERS) \
+                      $(wildcard models/data/*/*) Makefile
 	@rm -rf $(STAGE)
 	@$(MAKE) --no-print-directory install DESTDIR=$(STAGE) >/dev/null
 	@touch $@

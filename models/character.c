@@ -73,6 +73,16 @@ static int check_motion(const msyn_character_def *d, char *err, size_t n)
         return msyn_fail(err, n, MSYN_EINVAL, "character: hold_ball needs the host's space");
     if (d->n_target < 2)
         return msyn_fail(err, n, MSYN_EINVAL, "character: n_target %d, at least 2", d->n_target);
+    double period = d->target_time[1] - d->target_time[0];
+    long steps = d->dt > 0 && period > 0 ? lround(period / d->dt) : 0;
+    if (steps < 1 || fabs(steps * d->dt - period) > 1e-9 * period)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "character: dt %g s does not divide the control period %g s", d->dt,
+                         period);
+    if (d->kinematics && d->kinematics->n_channels != MSYN_SKEL_DOF)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "character: kinematics has %d channels, the skeleton %d DOF",
+                         d->kinematics->n_channels, MSYN_SKEL_DOF);
     for (long i = 0; i < (long)d->n_target * d->n_synergies; i++)
         if (!(d->C[i] >= 0.0 && d->C[i] <= 1.0))
             return msyn_fail(err, n, MSYN_EINVAL, "character: C row %ld column %ld = %g not in [0, 1]",
@@ -172,10 +182,7 @@ static int make_motion(msyn_character *c, const msyn_character_def *d, char *err
     if (!(c->state = msyn_state_create(c->model)))
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     if ((rc = msyn_throw_sim_init(&c->sim, &td, c->model, err, n)))
-        return rc == MSYN_EINVAL && strstr(err, "time step") ? // name the field
-                   msyn_fail(err, n, MSYN_EINVAL, "character: dt %g s does not divide the "
-                             "control period %g s", d->dt, c->target_time[1] - c->target_time[0])
-                                                              : rc;
+        return rc;
     msyn_throw_sim_reset(&c->sim, c->model, c->state, c->C, MSYN_INPUT_EXCITATION);
     return 0;
 }

@@ -113,8 +113,17 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
         for (int j = 0; j < 3; j++)
             if (!(fabs(R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j)) < 1e-9))
                 return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_rotation is not a rotation");
+    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                 R[2] * (R[3] * R[7] - R[4] * R[6]);
+    if (!zero && !(det > 0))
+        return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_rotation is a reflection");
     if (!isfinite(def->frame_origin[0] + def->frame_origin[1] + def->frame_origin[2]))
         return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_origin is not finite");
+    int moved = !(zero || identity) || def->frame_origin[0] != 0 || def->frame_origin[1] != 0 ||
+                def->frame_origin[2] != 0;
+    if (moved && !def->space) // its own ground plane is the world's z = 0
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "ball: a frame other than the world's needs the host's space");
     if (def->body && !def->space)
         return msyn_fail(err, n, MSYN_EINVAL, "ball: a host's ball body needs the host's space");
     for (int i = 0; def->body && i < dBodyGetNumJoints(def->body); i++)
@@ -134,8 +143,7 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
     ball->def.direction[1] /= dl;
     if (zero)
         memcpy(ball->def.frame_rotation, (double[9]){1, 0, 0, 0, 1, 0, 0, 0, 1}, sizeof(double[9]));
-    ball->has_frame = !(zero || identity) || def->frame_origin[0] != 0 ||
-                      def->frame_origin[1] != 0 || def->frame_origin[2] != 0;
+    ball->has_frame = moved;
     ball->world = world;
     ball->hand = hand;
     ball->host = def->space != 0;
@@ -210,10 +218,12 @@ void msyn_ball_destroy(msyn_ball *ball)
     msyn_contacts_free(&ball->contacts);
     if (ball->grip)
         dJointDestroy(ball->grip);
-    if (ball->host && ball->geom)
-        dGeomDestroy(ball->geom); // the host's space stays
-    else if (ball->space)
+    if (ball->host) { // the host's space stays
+        if (ball->geom)
+            dGeomDestroy(ball->geom);
+    } else if (ball->space) {
         dSpaceDestroy(ball->space); // destroys the geoms (cleanup mode on)
+    }
     if (ball->body && ball->own_body)
         dBodyDestroy(ball->body);
     memset(ball, 0, sizeof *ball);

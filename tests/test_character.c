@@ -243,6 +243,13 @@ static void bad_definitions(void **s)
     d.dt = 0.003;
     assert_null(msyn_character_create(&d, err, sizeof err));
     assert_non_null(strstr(err, "dt 0.003"));
+    assert_null(msyn_character_create(&d, NULL, 0)); // no message buffer: no crash
+    d = twin_def(h.world, h.space);
+    msyn_signal one = fx.motion.kinematics;
+    one.n_channels = 1;
+    d.kinematics = &one;
+    assert_null(msyn_character_create(&d, err, sizeof err));
+    assert_non_null(strstr(err, "kinematics has 1 channels"));
     d = twin_def(0, h.space);
     assert_null(msyn_character_create(&d, err, sizeof err));
     assert_non_null(strstr(err, "world"));
