@@ -2,7 +2,7 @@
 //  De Groote F, Kinney AL, Rao AV, Fregly BJ (2016) Evaluation of direct
 //  collocation optimal control problem formulations for solving the muscle
 //  redundancy problem. Ann Biomed Eng 44:2922-2936, Table 1 / appendix.
-//  (DESIGN.md rounds b11 to 0.814 and b21 to 1.06; the paper prints 0.815 and
+//  (Rounded copies quote b11 = 0.814 and b21 = 1.06; the paper prints 0.815 and
 //  1.055, which are used here.) The published fits give f_l(1) = 0.99933 and
 //  f_v(0) = 1.00232; both are divided out so that F0 is the force at optimal
 //  length and zero velocity exactly, as eq. 9 assumes.
