@@ -1,6 +1,7 @@
 #include "rotation.h"
 
 #include <math.h>
+#include <string.h>
 
 void msyn_rot_axis_angle(const double a[3], double t, double m[9])
 {
@@ -88,4 +89,27 @@ void msyn_rot_to_quat(const double m[9], double q[4])
 double msyn_unwrap_near(double a, double ref)
 {
     return a + 2 * M_PI * round((ref - a) / (2 * M_PI));
+}
+
+int msyn_rot_frame(const double given[9], const double origin[3], double out[9], int *moved)
+{
+    int zero = 1, identity = 1;
+    for (int i = 0; i < 9; i++)
+        zero &= given[i] == 0.0, identity &= given[i] == (i % 4 == 0);
+    if (zero)
+        msyn_rot_coord(0, 0.0, out);
+    else
+        memcpy(out, given, sizeof(double) * 9);
+    const double *R = out;
+    for (int i = 0; i < 3; i++) // columns orthonormal
+        for (int j = 0; j < 3; j++)
+            if (!(fabs(R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j)) < 1e-9))
+                return -1;
+    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                 R[2] * (R[3] * R[7] - R[4] * R[6]);
+    if (!(det > 0) || !isfinite(origin[0] + origin[1] + origin[2]))
+        return -1;
+    if (moved)
+        *moved = !(zero || identity) || origin[0] != 0 || origin[1] != 0 || origin[2] != 0;
+    return 0;
 }

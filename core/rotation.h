@@ -27,6 +27,12 @@ void msyn_rot_from_columns(const double x[3], const double y[3], const double z[
 void msyn_rot_tait_bryan(const double r[9], const int axis[3], double q[3]);
 /// Unit quaternion (w, x, y, z) of a rotation matrix.
 void msyn_rot_to_quat(const double r[9], double quat[4]);
+/// A frame placement as a definition gives it: rotation given (row-major; all
+/// zeros mean the identity) and origin; out gets the rotation. 0, or -1 if
+/// given is not a proper rotation (orthonormal to 1e-9, no reflection) or the
+/// origin is not finite. *moved (may be NULL): 1 unless the placement is
+/// exactly the identity, so callers can skip transforming bit for bit.
+int msyn_rot_frame(const double given[9], const double origin[3], double out[9], int *moved);
 /// The angle a + 2 pi k closest to ref (for continuous angle series).
 double msyn_unwrap_near(double a, double ref);
 

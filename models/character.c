@@ -225,14 +225,15 @@ int msyn_character_before_step(msyn_character *c, double dt, char *err, size_t n
     if (!(fabs(dt - want) <= 1e-12 * want))
         return msyn_fail(err, n, MSYN_EINVAL, "character: dt %g s, but it was made for %g s", dt,
                          want);
-    int k = c->sim.sample < c->n_target ? c->sim.sample : c->n_target - 1;
-    if (c->step_in_interval == 0)
-        msyn_set_synergy_coeffs(c->model, c->state, c->C + (size_t)k * c->n_synergies,
-                                MSYN_INPUT_EXCITATION);
-    if (msyn_throw_sim_before_step(&c->sim, c->model, c->state, c->step_in_interval))
-        return msyn_fail(err, n, MSYN_EDIVERGED, "character: muscle state diverged at %.3f s",
-                         c->time);
-    if (c->settling) { // from where the motion left the arm to its recorded end pose
+    int rc;
+    if (!c->settling) {
+        int k = c->sim.sample < c->n_target ? c->sim.sample : c->n_target - 1;
+        if (c->step_in_interval == 0)
+            msyn_set_synergy_coeffs(c->model, c->state, c->C + (size_t)k * c->n_synergies,
+                                    MSYN_INPUT_EXCITATION);
+        rc = msyn_throw_sim_before_step(&c->sim, c->model, c->state, c->step_in_interval);
+    } else { // from where the motion left the arm to its recorded end pose; the
+             // other DOF keep the motion's last targets
         const double glide = 0.5;
         double w = (c->time - c->settle_time) / glide;
         w = w < 1.0 ? w : 1.0;
@@ -242,7 +243,11 @@ int msyn_character_before_step(msyn_character *c, double dt, char *err, size_t n
                                      from + w * (end - from), w < 1.0 ? (end - from) / glide : 0.0);
         }
         msyn_skeleton_drive(c->skeleton, dt);
+        rc = msyn_apply(c->model, c->state, dt);
     }
+    if (rc)
+        return msyn_fail(err, n, MSYN_EDIVERGED, "character: muscle state diverged at %.3f s",
+                         c->time);
     if (c->has_ball)
         msyn_ball_before_step(&c->ball, c->time);
     return 0;

@@ -1,5 +1,6 @@
 #include "ball.h"
 #include "json_file.h"
+#include "rotation.h"
 
 #include <json.h>
 #include <math.h>
@@ -20,19 +21,18 @@ msyn_ball_def msyn_default_ball_def(void)
 // A world vector (is_point: point) in the thrower's frame, and back.
 static void to_frame(const msyn_ball *ball, const dReal *w, int is_point, double out[3])
 {
-    const double *R = ball->def.frame_rotation, *o = ball->def.frame_origin;
+    const double *o = ball->def.frame_origin;
     double v[3];
     for (int k = 0; k < 3; k++)
         v[k] = w[k] - (is_point ? o[k] : 0.0);
-    for (int k = 0; k < 3; k++)
-        out[k] = R[k] * v[0] + R[3 + k] * v[1] + R[6 + k] * v[2];
+    msyn_rot_tapply(ball->def.frame_rotation, v, out);
 }
 
 static void from_frame(const msyn_ball *ball, const double f[3], double out[3])
 {
-    const double *R = ball->def.frame_rotation, *o = ball->def.frame_origin;
+    msyn_rot_apply(ball->def.frame_rotation, f, out);
     for (int k = 0; k < 3; k++)
-        out[k] = R[3 * k] * f[0] + R[3 * k + 1] * f[1] + R[3 * k + 2] * f[2] + o[k];
+        out[k] += ball->def.frame_origin[k];
 }
 
 // The ball's position and velocity in the thrower's frame.
@@ -105,22 +105,11 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
     if (!isfinite(def->release_time) || !(def->min_release_speed >= 0.0))
         return msyn_fail(err, n, MSYN_EINVAL, "ball: bad release time %g s / minimum speed %g m/s",
                          def->release_time, def->min_release_speed);
-    const double *R = def->frame_rotation;
-    int zero = 1, identity = 1;
-    for (int i = 0; i < 9; i++)
-        zero &= R[i] == 0.0, identity &= R[i] == (i % 4 == 0);
-    for (int i = 0; i < 3 && !zero; i++)
-        for (int j = 0; j < 3; j++)
-            if (!(fabs(R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j)) < 1e-9))
-                return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_rotation is not a rotation");
-    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
-                 R[2] * (R[3] * R[7] - R[4] * R[6]);
-    if (!zero && !(det > 0))
-        return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_rotation is a reflection");
-    if (!isfinite(def->frame_origin[0] + def->frame_origin[1] + def->frame_origin[2]))
-        return msyn_fail(err, n, MSYN_EINVAL, "ball: frame_origin is not finite");
-    int moved = !(zero || identity) || def->frame_origin[0] != 0 || def->frame_origin[1] != 0 ||
-                def->frame_origin[2] != 0;
+    double R[9];
+    int moved;
+    if (msyn_rot_frame(def->frame_rotation, def->frame_origin, R, &moved))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "ball: frame_rotation is not a rotation or frame_origin not finite");
     if (moved && !def->space) // its own ground plane is the world's z = 0
         return msyn_fail(err, n, MSYN_EINVAL,
                          "ball: a frame other than the world's needs the host's space");
@@ -141,8 +130,7 @@ int msyn_ball_create(msyn_ball *ball, dWorldID world, dBodyID hand, const msyn_b
     ball->def = *def;
     ball->def.direction[0] /= dl;
     ball->def.direction[1] /= dl;
-    if (zero)
-        memcpy(ball->def.frame_rotation, (double[9]){1, 0, 0, 0, 1, 0, 0, 0, 1}, sizeof(double[9]));
+    memcpy(ball->def.frame_rotation, R, sizeof R);
     ball->has_frame = moved;
     ball->world = world;
     ball->hand = hand;

@@ -4,7 +4,9 @@
 #include <pthread.h>
 
 // Serialises the library's dInitODE2/dCloseODE calls: ODE counts them in an
-// unsynchronised static (odeinit.cpp, g_uiODEInitCounter).
+// unsynchronised process-wide static (odeinit.cpp, g_uiODEInitCounter), so the
+// guard must be process-wide too. It is the library's one static, a lock and
+// no data: every call still works only on the objects it is given.
 static pthread_mutex_t ode_init_lock = PTHREAD_MUTEX_INITIALIZER;
 
 int msyn_ode_thread_init(void)

@@ -38,23 +38,10 @@ static int validate(const msyn_skeleton_def *def, char *err, size_t n)
                          def->quickstep_link_inertia_fraction);
     if (!(def->servo_fmax > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: servo_fmax must be > 0");
-    const double *R = def->frame_rotation;
-    int zero = 1;
-    for (int i = 0; i < 9; i++)
-        zero &= R[i] == 0.0;
-    for (int i = 0; i < 3 && !zero; i++)
-        for (int j = 0; j < 3; j++) { // columns orthonormal
-            double dot = R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j];
-            if (!(fabs(dot - (i == j)) < 1e-9))
-                return msyn_fail(err, n, MSYN_EINVAL, "skeleton: frame_rotation is not a rotation");
-        }
-    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
-                 R[2] * (R[3] * R[7] - R[4] * R[6]);
-    if (!zero && !(det > 0))
-        return msyn_fail(err, n, MSYN_EINVAL, "skeleton: frame_rotation is a reflection");
-    for (int k = 0; k < 3; k++)
-        if (!isfinite(def->frame_origin[k]))
-            return msyn_fail(err, n, MSYN_EINVAL, "skeleton: frame_origin is not finite");
+    double R[9];
+    if (msyn_rot_frame(def->frame_rotation, def->frame_origin, R, NULL))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "skeleton: frame_rotation is not a rotation or frame_origin not finite");
     if (def->stepper != MSYN_STEPPER_STEP && def->stepper != MSYN_STEPPER_QUICKSTEP)
         return msyn_fail(err, n, MSYN_EINVAL, "skeleton: stepper %d unknown", (int)def->stepper);
     if (def->stepper == MSYN_STEPPER_QUICKSTEP && def->quickstep_iterations < 1)
@@ -165,18 +152,8 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory"), NULL;
     }
     memcpy(sk->spec, def->bodies, sizeof *sk->spec * (size_t)nb);
-    int zero_frame = 1;
-    for (int i = 0; i < 9; i++)
-        zero_frame &= def->frame_rotation[i] == 0.0;
-    if (zero_frame)
-        msyn_rot_coord(0, 0.0, sk->frame_rotation);
-    else
-        memcpy(sk->frame_rotation, def->frame_rotation, sizeof sk->frame_rotation);
+    msyn_rot_frame(def->frame_rotation, def->frame_origin, sk->frame_rotation, &sk->has_frame);
     memcpy(sk->frame_origin, def->frame_origin, sizeof sk->frame_origin);
-    static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    sk->has_frame = memcmp(sk->frame_rotation, identity, sizeof identity) != 0 ||
-                    def->frame_origin[0] != 0 || def->frame_origin[1] != 0 ||
-                    def->frame_origin[2] != 0;
     sk->servo_fmax = def->servo_fmax;
     sk->lazy_kinematic = def->lazy_kinematic && !def->space; // geoms need every pose
     sk->predictive_stops = def->predictive_stops;

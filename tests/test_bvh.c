@@ -161,6 +161,30 @@ static void rotations(void **s)
     assert_true(fabs(msyn_unwrap_near(-3.0, 3.2) - (-3.0 + 2 * M_PI)) < 1e-12);
 }
 
+// A definition's frame placement: zeros are the identity, a reflection or a
+// sheared matrix is refused, and only an exact identity counts as unmoved.
+static void frames(void **s)
+{
+    (void)s;
+    const double zero[9] = {0}, o0[3] = {0, 0, 0}, o1[3] = {1, 0, 0};
+    double R[9];
+    int moved = -1;
+    assert_int_equal(msyn_rot_frame(zero, o0, R, &moved), 0);
+    assert_int_equal(moved, 0);
+    for (int i = 0; i < 9; i++)
+        assert_true(R[i] == (i % 4 == 0));
+    assert_int_equal(msyn_rot_frame(zero, o1, R, &moved), 0);
+    assert_int_equal(moved, 1);
+    double yup[9] = {1, 0, 0, 0, 0, 1, 0, -1, 0}; // z onto y: a rotation about x
+    assert_int_equal(msyn_rot_frame(yup, o0, R, &moved), 0);
+    assert_int_equal(moved, 1);
+    const double mirror[9] = {1, 0, 0, 0, 1, 0, 0, 0, -1}, shear[9] = {1, 0.1, 0, 0, 1, 0, 0, 0, 1};
+    assert_int_equal(msyn_rot_frame(mirror, o0, R, NULL), -1);
+    assert_int_equal(msyn_rot_frame(shear, o0, R, NULL), -1);
+    const double bad_origin[3] = {NAN, 0, 0};
+    assert_int_equal(msyn_rot_frame(zero, bad_origin, R, NULL), -1);
+}
+
 static void spline(void **s)
 {
     (void)s;
@@ -218,6 +242,7 @@ int main(void)
         cmocka_unit_test(cmu_file),   cmocka_unit_test(any_order_and_count),
         cmocka_unit_test(malformed),  cmocka_unit_test(rotations),
         cmocka_unit_test(spline),     cmocka_unit_test(start_rate),
+        cmocka_unit_test(frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
