@@ -46,6 +46,7 @@ MSYN_END_DECLS
 #include "muscle_layer.h"
 #include "ode_world.h"
 #include "param_file.h"
+#include "pool.h"
 #include "pipeline.h"
 #include "scene.h"
 #include "simulation.h"
