@@ -21,6 +21,7 @@ MSYN_END_DECLS
 #include "activation.h"
 #include "activation_filter.h"
 #include "bvh.h"
+#include "c3d.h"
 #include "c_init.h"
 #include "curve_table.h"
 #include "curves.h"
