@@ -15,7 +15,7 @@
 
 PKGS     := libode-dev libnlopt-dev libccd-dev libcmocka-dev pkg-config \
             libopenblas-dev liblapacke-dev libjson-c-dev libcairo2-dev \
-            libplplot-dev plplot-driver-cairo libgif-dev
+            libplplot-dev plplot-driver-cairo libgif-dev python3
 PC_LIBS  := ode nlopt ccd cmocka lapacke openblas json-c cairo plplot
 
 PREFIX   ?= /usr/local

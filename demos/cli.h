@@ -14,6 +14,7 @@ typedef int (*msyn_command_fn)(int argc, char **argv);
 int msyn_cmd_demo(int argc, char **argv);
 int msyn_cmd_bvh(int argc, char **argv);
 int msyn_cmd_c3d(int argc, char **argv);
+int msyn_cmd_angles(int argc, char **argv);
 int msyn_cmd_replay(int argc, char **argv);
 int msyn_cmd_extract(int argc, char **argv);
 int msyn_cmd_simulate(int argc, char **argv);

@@ -12,6 +12,7 @@ static const struct {
     {"demo", msyn_cmd_demo, "the main job on the bundled data: table + figures"},
     {"bvh", msyn_cmd_bvh, "BVH mocap -> right-arm flexion trajectory CSV (and all 32 DOF)"},
     {"c3d", msyn_cmd_c3d, "C3D motion capture: list labels, markers and analog channels to CSV"},
+    {"angles", msyn_cmd_angles, "C3D markers -> right-arm joint angles (ISB frames) as target/kinematics CSV"},
     {"replay", msyn_cmd_replay, "kinematic replay of a BVH on the skeleton, contact sheet PNG"},
     {"extract", msyn_cmd_extract, "EMG chain + NMF -> W, C, VAF, figures"},
     {"simulate", msyn_cmd_simulate, "forward simulation from activations, excitations or synergies"},

@@ -1,0 +1,128 @@
+// msyn angles: a C3D recording and a marker map -> the right arm's flexion
+// target (target.csv) and, optionally, its other DOF and the thorax's
+// orientation (kinematics.csv), as `msyn pipeline` reads them.
+#include "c3d.h"
+#include "cli.h"
+#include "csv_table.h"
+#include "errors.h"
+#include "marker_map.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: msyn angles FILE.c3d --map MAP.json --out TARGET.csv [--kinematics K.csv]\n\n"
+            "Right-arm joint angles from markers, ISB frames (Wu et al. 2005) split into the\n"
+            "skeleton's hinge angles. MAP.json names the file's label of each landmark:\n"
+            "  {\"markers\": {\"STER\": ..., \"XIPH\": ..., \"C7\": ..., \"T8\": ..., \"AC\": ...,\n"
+            "   \"EL\": ..., \"EM\": ..., \"RS\": ..., \"US\": ..., \"MCP2\": ..., \"MCP5\": ...,\n"
+            "   \"GH\": (optional)}, \"max_gap_frames\": 10, \"gh_below_ac_m\": 0.05, \"lab_up\": \"+Z\"}\n"
+            "Without GH the glenohumeral centre is AC moved gh_below_ac_m down the thorax's\n"
+            "long axis. Gaps of up to max_gap_frames inside the recording are filled by a\n"
+            "cubic spline; a longer gap is an error naming the marker and frames.\n"
+            "  --out FILE         time_s,shoulder_flexion_deg,elbow_flexion_deg,wrist_flexion_deg\n"
+            "  --kinematics FILE  time_s, root_yaw/pitch/roll_deg (the thorax in the lab),\n"
+            "                     r_shoulder_abduction_deg, r_shoulder_internal_rotation_deg,\n"
+            "                     r_elbow_pronation_deg, r_wrist_radial_deviation_deg\n"
+            "One row per C3D frame, time 0 at the first. Exit 0 ok, 1 internal error, 2 bad input.\n");
+}
+
+// Columns: -1 time, 0..6 arm DOF, 10..12 root yaw/pitch/roll; all angles in degrees.
+static int fill(msyn_table *t, const msyn_arm_motion *mo, const int *col, const char *const *names, int nc)
+{
+    if (msyn_table_init(t, mo->n, nc, names, NULL, NULL))
+        return MSYN_ENOMEM;
+    for (int r = 0; r < mo->n; r++)
+        for (int c = 0; c < nc; c++)
+            t->data[(size_t)r * nc + c] = col[c] < 0    ? r / mo->rate
+                                          : col[c] < 10 ? mo->q[(size_t)r * MSYN_ISB_DOF + col[c]] * 180 / M_PI
+                                                        : mo->root[(size_t)r * 3 + col[c] - 10] * 180 / M_PI;
+    return 0;
+}
+
+static int write_outputs(const msyn_arm_motion *mo, const char *out, const char *kin)
+{
+    static const char *const tn[] = {"time_s", "shoulder_flexion_deg", "elbow_flexion_deg", "wrist_flexion_deg"};
+    static const int tc[] = {-1, MSYN_ISB_SH_FLEX, MSYN_ISB_EL_FLEX, MSYN_ISB_WR_FLEX};
+    static const char *const kn[] = {"time_s", "root_yaw_deg", "root_pitch_deg", "root_roll_deg",
+                                     "r_shoulder_abduction_deg", "r_shoulder_internal_rotation_deg",
+                                     "r_elbow_pronation_deg", "r_wrist_radial_deviation_deg"};
+    static const int kc[] = {-1, 10, 11, 12, MSYN_ISB_SH_ABD, MSYN_ISB_SH_ROT, MSYN_ISB_EL_PRON, MSYN_ISB_WR_DEV};
+    msyn_table t = {0}, k = {0};
+    char err[512];
+    int status = MSYN_EXIT_OK;
+    if (fill(&t, mo, tc, tn, 4) || (kin && fill(&k, mo, kc, kn, 8)))
+        fprintf(stderr, "msyn angles: out of memory\n"), status = MSYN_EXIT_INTERNAL;
+    else if (msyn_table_write(out, &t, 9, err, sizeof err) || (kin && msyn_table_write(kin, &k, 9, err, sizeof err)))
+        fprintf(stderr, "msyn angles: %s\n", err), status = MSYN_EXIT_BAD_INPUT;
+    msyn_table_free(&t), msyn_table_free(&k);
+    return status;
+}
+
+static void report(const char *in, const msyn_arm_motion *mo, const msyn_marker_map *map)
+{
+    printf("%s: %d frames at %g Hz\n", in, mo->n, mo->rate);
+    for (int d = 0; d < MSYN_ISB_DOF; d++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (int r = 0; r < mo->n; r++)
+            lo = fmin(lo, mo->q[(size_t)r * MSYN_ISB_DOF + d]), hi = fmax(hi, mo->q[(size_t)r * MSYN_ISB_DOF + d]);
+        printf("  %-30s %8.2f .. %8.2f deg\n", msyn_isb_dof_names[d], lo * 180 / M_PI, hi * 180 / M_PI);
+    }
+    for (int k = 0; k < MSYN_LM_COUNT; k++)
+        if (mo->filled[k])
+            printf("  %s (%s): %d missing samples filled\n", map->label[k], msyn_landmark_names[k], mo->filled[k]);
+}
+
+int msyn_cmd_angles(int argc, char **argv)
+{
+    static const struct option opts[] = {{"map", required_argument, 0, 'm'},
+                                         {"out", required_argument, 0, 'o'},
+                                         {"kinematics", required_argument, 0, 'k'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    const char *mp = NULL, *out = NULL, *kin = NULL, *in = NULL;
+    optind = 1;
+    for (int ch; (ch = getopt_long(argc, argv, "m:o:k:h", opts, NULL)) != -1;) {
+        if (ch == 'm')
+            mp = optarg;
+        else if (ch == 'o')
+            out = optarg;
+        else if (ch == 'k')
+            kin = optarg;
+        else if (ch == 'h')
+            return help(stdout), MSYN_EXIT_OK;
+        else
+            return help(stderr), MSYN_EXIT_BAD_INPUT;
+    }
+    if (optind < argc)
+        in = argv[optind++];
+    if (!in || optind < argc || !mp || !out) {
+        fprintf(stderr, "msyn angles: %s\n", !in ? "missing FILE.c3d" : !mp ? "missing --map MAP.json"
+                                             : !out ? "missing --out TARGET.csv" : "unexpected argument");
+        return help(stderr), MSYN_EXIT_BAD_INPUT;
+    }
+    char err[512];
+    msyn_marker_map map;
+    msyn_c3d c;
+    msyn_arm_motion mo;
+    int rc = msyn_marker_map_read(mp, &map, err, sizeof err);
+    if (!rc && !(rc = msyn_c3d_read(in, &c, err, sizeof err))) {
+        rc = msyn_arm_motion_from_c3d(&c, &map, in, mp, &mo, err, sizeof err);
+        msyn_c3d_free(&c);
+    }
+    if (rc) {
+        fprintf(stderr, "msyn angles: %s\n", err);
+        return rc == MSYN_ENOMEM ? MSYN_EXIT_INTERNAL : MSYN_EXIT_BAD_INPUT;
+    }
+    int status = write_outputs(&mo, out, kin);
+    if (status == MSYN_EXIT_OK) {
+        report(in, &mo, &map);
+        printf("wrote %s%s%s\n", out, kin ? " and " : "", kin ? kin : "");
+    }
+    msyn_arm_motion_free(&mo);
+    return status;
+}
