@@ -194,6 +194,13 @@ const msyn_c3d_param *msyn_c3d_param_find(const msyn_c3d *c3d, const char *group
     return NULL;
 }
 
+// A count or word from a parameter value (any numeric type): its low 16 bits as
+// unsigned, or 0 if it is not a finite number within a 32-bit range.
+static long word_of(double v)
+{
+    return isfinite(v) && fabs(v) < 2147483647.0 ? (long)v & 0xffff : 0;
+}
+
 // Scalar value of a numeric parameter, or def when absent/empty/char.
 static double param_num(const msyn_c3d *c, const char *g, const char *n, double def)
 {
@@ -255,7 +262,7 @@ static long trial_field(const msyn_c3d *c, const char *name)
     const msyn_c3d_param *p = msyn_c3d_param_find(c, "TRIAL", name);
     if (!p || !p->num || p->count < 2)
         return -1;
-    long lo = (long)p->num[0] & 0xffff, hi = (long)p->num[1] & 0xffff;
+    long lo = word_of(p->num[0]), hi = word_of(p->num[1]);
     return lo + 65536 * hi;
 }
 
@@ -277,7 +284,7 @@ static int read_layout(reader *r, msyn_c3d *c, size_t *data_off)
     c->first_frame = (int)first;
     c->n_frames = (int)(last - first + 1);
     double used = param_num(c, "POINT", "USED", u16(r, 2));
-    c->n_points = (int)used & 0xffff;
+    c->n_points = (int)word_of(used);
     c->point_scale = param_num(c, "POINT", "SCALE", f32(r, 12));
     c->point_rate = param_num(c, "POINT", "RATE", f32(r, 20));
     if (!isfinite(c->point_scale) || c->point_scale == 0)
@@ -287,7 +294,7 @@ static int read_layout(reader *r, msyn_c3d *c, size_t *data_off)
         return msyn_fail(err, n, MSYN_EPARSE, "%s: parameter POINT:RATE: %g is not a positive rate",
                          r->name, c->point_rate);
     c->float_storage = c->point_scale < 0;
-    c->n_analog = (int)param_num(c, "ANALOG", "USED", 0) & 0xffff;
+    c->n_analog = (int)word_of(param_num(c, "ANALOG", "USED", 0));
     long per_frame = u16(r, 4);
     if (c->n_analog == 0 && per_frame > 0)
         return msyn_fail(err, n, MSYN_EPARSE,
@@ -299,7 +306,7 @@ static int read_layout(reader *r, msyn_c3d *c, size_t *data_off)
                          r->name, per_frame, c->n_analog);
     c->analog_per_frame = c->n_analog ? (int)(per_frame / c->n_analog) : 0;
     c->analog_rate = c->point_rate * c->analog_per_frame;
-    long start = (long)param_num(c, "POINT", "DATA_START", u16(r, 16)) & 0xffff;
+    long start = word_of(param_num(c, "POINT", "DATA_START", u16(r, 16)));
     if (start < 1)
         return fail_at(r, 16, "data start block 0");
     *data_off = (size_t)(start - 1) * 512;
@@ -391,7 +398,7 @@ static int read_data(reader *r, msyn_c3d *c, size_t off)
 // Events from the EVENT group (TIMES = minutes, seconds), else the header's.
 static int read_events(reader *r, msyn_c3d *c)
 {
-    int used = (int)param_num(c, "EVENT", "USED", 0) & 0xffff;
+    int used = (int)word_of(param_num(c, "EVENT", "USED", 0));
     const msyn_c3d_param *t = msyn_c3d_param_find(c, "EVENT", "TIMES");
     int from_group = used > 0 && t && t->num && t->count >= 2L * used;
     int nh = u16(r, 298) == 12345 ? (int)u16(r, 300) : 0;

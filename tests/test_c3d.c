@@ -405,6 +405,10 @@ static void synthetic(void **s)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         snprintf(path, sizeof path, "%s/synth%zu.c3d", test_dir, i);
         write_synth(&b, &cases[i], path);
+        // The header's frame rate, 50.0, by hand: IEEE 0x42480000; VAX F (bias 128,
+        // hidden bit at 0.5) words 0x4348 0x0000, each little-endian.
+        static const uint8_t rate[4][4] = {{0}, {0, 0, 0x48, 0x42}, {0x48, 0x43, 0, 0}, {0x42, 0x48, 0, 0}};
+        assert_memory_equal(b.d + 20, rate[cases[i].proc], 4);
         check_synth(&cases[i], path);
     }
 }
