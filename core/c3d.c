@@ -117,8 +117,9 @@ static int read_param_body(reader *r, size_t off, size_t end, msyn_c3d_param *p)
         if (!(p->num = malloc(sizeof(double) * (count ? count : 1))))
             return msyn_fail(r->err, r->n, MSYN_ENOMEM, "out of memory");
         for (size_t i = 0; i < count; i++)
-            p->num[i] = t == MSYN_C3D_BYTE ? r->d[v + i]
-                        : t == MSYN_C3D_INT16 ? i16(r, v + 2 * i) : f32(r, v + 4 * i);
+            p->num[i] = t == MSYN_C3D_BYTE    ? r->d[v + i]
+                        : t == MSYN_C3D_INT16 ? i16(r, v + 2 * i)
+                                              : f32(r, v + 4 * i);
     }
     size_t dpos = v + count * w;
     size_t dlen = dpos < end ? r->d[dpos] : 0;
@@ -276,11 +277,12 @@ static int read_layout(reader *r, msyn_c3d *c, size_t *data_off)
     if (s >= 0 && e >= 0)
         first = s, last = e;
     if (last < first)
-        return msyn_fail(err, n, MSYN_EPARSE, "%s: byte 6: last frame %ld before first frame %ld", r->name,
-                         last, first);
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: byte 6: last frame %ld before first frame %ld",
+                         r->name, last, first);
     if (last - first + 1 > INT_MAX / 2)
-        return msyn_fail(err, n, MSYN_EPARSE, "%s: parameter TRIAL:ACTUAL_END_FIELD: %ld frames is too many",
-                         r->name, last - first + 1);
+        return msyn_fail(err, n, MSYN_EPARSE,
+                         "%s: parameter TRIAL:ACTUAL_END_FIELD: %ld frames is too many", r->name,
+                         last - first + 1);
     c->first_frame = (int)first;
     c->n_frames = (int)(last - first + 1);
     double used = param_num(c, "POINT", "USED", u16(r, 2));
@@ -313,13 +315,13 @@ static int read_layout(reader *r, msyn_c3d *c, size_t *data_off)
     size_t w = c->float_storage ? 4 : 2;
     size_t frame = w * (4 * (size_t)c->n_points + (size_t)per_frame);
     if (*data_off > r->size || (frame && (r->size - *data_off) / frame < (size_t)c->n_frames))
-        return msyn_fail(err, n, MSYN_EPARSE,
-                         "%s: byte %zu: the file ends before frame %d of %d (%zu bytes a frame from the "
-                         "data start)",
-                         r->name, *data_off > r->size ? r->size : *data_off,
-                         frame ? (int)((r->size - (*data_off > r->size ? r->size : *data_off)) / frame) + 1
-                               : 0,
-                         c->n_frames, frame);
+        return msyn_fail(
+            err, n, MSYN_EPARSE,
+            "%s: byte %zu: the file ends before frame %d of %d (%zu bytes a frame from the "
+            "data start)",
+            r->name, *data_off > r->size ? r->size : *data_off,
+            frame ? (int)((r->size - (*data_off > r->size ? r->size : *data_off)) / frame) + 1 : 0,
+            c->n_frames, frame);
     return 0;
 }
 
@@ -474,7 +476,8 @@ int msyn_c3d_read(const char *path, msyn_c3d *c3d, char *err, size_t err_len)
     fclose(fp);
     if (bad) {
         free(buf);
-        return msyn_fail(err, err_len, bad, "%s: cannot read%s", path, bad == MSYN_ENOMEM ? " (out of memory)" : "");
+        return msyn_fail(err, err_len, bad, "%s: cannot read%s", path,
+                         bad == MSYN_ENOMEM ? " (out of memory)" : "");
     }
     int rc = msyn_c3d_parse(buf, len, path, c3d, err, err_len);
     free(buf);
@@ -518,7 +521,8 @@ int msyn_c3d_marker(const msyn_c3d *c3d, const char *label, double *xyz, char *e
     if (p < 0)
         return msyn_fail(err, err_len, MSYN_EINVAL, "no point labelled '%s'", label);
     for (int f = 0; f < c3d->n_frames; f++)
-        memcpy(xyz + 3 * (size_t)f, c3d->points + ((size_t)f * c3d->n_points + p) * 3, 3 * sizeof(double));
+        memcpy(xyz + 3 * (size_t)f, c3d->points + ((size_t)f * c3d->n_points + p) * 3,
+               3 * sizeof(double));
     return 0;
 }
 

@@ -29,20 +29,23 @@ typedef enum msyn_c3d_processor {
 
 /// Parameter data types as the file codes them.
 typedef enum msyn_c3d_type {
-    MSYN_C3D_CHAR = -1, MSYN_C3D_BYTE = 1, MSYN_C3D_INT16 = 2, MSYN_C3D_FLOAT = 4
+    MSYN_C3D_CHAR = -1,
+    MSYN_C3D_BYTE = 1,
+    MSYN_C3D_INT16 = 2,
+    MSYN_C3D_FLOAT = 4
 } msyn_c3d_type;
 
 /// One parameter (names upper-case, as C3D compares them).
 typedef struct msyn_c3d_param {
     char group[MSYN_C3D_NAME], name[MSYN_C3D_NAME];
     msyn_c3d_type type;
-    int n_dims;                   ///< 0 for a scalar
-    int dims[MSYN_C3D_MAX_DIMS];  ///< first dimension varies fastest
-    long count;                   ///< number of elements (1 for a scalar, 0 if a dimension is 0)
-    double *num;                  ///< count numbers (byte unsigned, int16 signed), NULL for char
-    char *text;                   ///< char data: count bytes + NUL, NULL otherwise
+    int n_dims;                  ///< 0 for a scalar
+    int dims[MSYN_C3D_MAX_DIMS]; ///< first dimension varies fastest
+    long count;                  ///< number of elements (1 for a scalar, 0 if a dimension is 0)
+    double *num;                 ///< count numbers (byte unsigned, int16 signed), NULL for char
+    char *text;                  ///< char data: count bytes + NUL, NULL otherwise
     char *description;
-    long offset;                  ///< byte offset of the parameter's record in the file
+    long offset; ///< byte offset of the parameter's record in the file
 } msyn_c3d_param;
 
 /// One event.
@@ -60,15 +63,15 @@ typedef struct msyn_c3d {
     int n_params;
     msyn_c3d_param *param;
     int n_points, n_frames;
-    int first_frame;              ///< number of the first frame in the file (1-based, 32-bit)
-    double point_rate;            ///< frames per second
-    double point_scale;           ///< POINT:SCALE (negative: float storage)
+    int first_frame;    ///< number of the first frame in the file (1-based, 32-bit)
+    double point_rate;  ///< frames per second
+    double point_scale; ///< POINT:SCALE (negative: float storage)
     int float_storage;
     char point_units[MSYN_C3D_LABEL];
     char (*point_label)[MSYN_C3D_LABEL];
     double *points, *residual;
     int n_analog, analog_per_frame;
-    double analog_rate;           ///< point_rate * analog_per_frame
+    double analog_rate; ///< point_rate * analog_per_frame
     char (*analog_label)[MSYN_C3D_LABEL];
     char (*analog_units)[MSYN_C3D_LABEL];
     double *analog;

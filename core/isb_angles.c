@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char *const msyn_landmark_names[MSYN_LM_COUNT] = {
-    "STER", "XIPH", "C7", "T8", "AC", "EL", "EM", "RS", "US", "MCP2", "MCP5", "GH"};
+const char *const msyn_landmark_names[MSYN_LM_COUNT] = {"STER", "XIPH", "C7", "T8",   "AC",   "EL",
+                                                        "EM",   "RS",   "US", "MCP2", "MCP5", "GH"};
 
 const char *const msyn_isb_dof_names[MSYN_ISB_DOF] = {
     "r_shoulder_abduction", "r_shoulder_flexion", "r_shoulder_internal_rotation", "r_elbow_flexion",

@@ -16,18 +16,18 @@ MSYN_BEGIN_DECLS
 
 /// Landmarks (ISB names). GH is optional (estimated from AC when absent).
 typedef enum msyn_landmark {
-    MSYN_LM_STER,  ///< incisura jugularis (IJ)
-    MSYN_LM_XIPH,  ///< processus xiphoideus (PX)
-    MSYN_LM_C7,    ///< spinous process of C7 (or T1)
-    MSYN_LM_T8,    ///< spinous process of T8 (or T10)
-    MSYN_LM_AC,    ///< acromioclavicular joint (dorsal)
-    MSYN_LM_EL,    ///< lateral epicondyle
-    MSYN_LM_EM,    ///< medial epicondyle
-    MSYN_LM_RS,    ///< radial styloid
-    MSYN_LM_US,    ///< ulnar styloid
-    MSYN_LM_MCP2,  ///< head of the 2nd metacarpal
-    MSYN_LM_MCP5,  ///< head of the 5th metacarpal
-    MSYN_LM_GH,    ///< glenohumeral rotation centre (optional)
+    MSYN_LM_STER, ///< incisura jugularis (IJ)
+    MSYN_LM_XIPH, ///< processus xiphoideus (PX)
+    MSYN_LM_C7,   ///< spinous process of C7 (or T1)
+    MSYN_LM_T8,   ///< spinous process of T8 (or T10)
+    MSYN_LM_AC,   ///< acromioclavicular joint (dorsal)
+    MSYN_LM_EL,   ///< lateral epicondyle
+    MSYN_LM_EM,   ///< medial epicondyle
+    MSYN_LM_RS,   ///< radial styloid
+    MSYN_LM_US,   ///< ulnar styloid
+    MSYN_LM_MCP2, ///< head of the 2nd metacarpal
+    MSYN_LM_MCP5, ///< head of the 5th metacarpal
+    MSYN_LM_GH,   ///< glenohumeral rotation centre (optional)
     MSYN_LM_COUNT
 } msyn_landmark;
 
@@ -36,8 +36,14 @@ extern const char *const msyn_landmark_names[MSYN_LM_COUNT];
 
 /// The seven right-arm DOF the angles give, in this order, named as the skeleton's.
 enum {
-    MSYN_ISB_SH_ABD, MSYN_ISB_SH_FLEX, MSYN_ISB_SH_ROT, MSYN_ISB_EL_FLEX, MSYN_ISB_EL_PRON,
-    MSYN_ISB_WR_FLEX, MSYN_ISB_WR_DEV, MSYN_ISB_DOF
+    MSYN_ISB_SH_ABD,
+    MSYN_ISB_SH_FLEX,
+    MSYN_ISB_SH_ROT,
+    MSYN_ISB_EL_FLEX,
+    MSYN_ISB_EL_PRON,
+    MSYN_ISB_WR_FLEX,
+    MSYN_ISB_WR_DEV,
+    MSYN_ISB_DOF
 };
 extern const char *const msyn_isb_dof_names[MSYN_ISB_DOF];
 

@@ -14,18 +14,17 @@
 
 static void help(FILE *fp)
 {
-    fprintf(fp,
-            "usage: msyn c3d FILE.c3d [--markers MARKERS.csv] [--analog ANALOG.csv] [--list]\n\n"
-            "Reads a C3D file (Intel, DEC or MIPS; integer or float storage) and\n"
-            "  --list          prints its processor, frames, rates, point labels (with\n"
-            "                  their invalid-sample counts), analog channels and events\n"
-            "                  (the default when no output is asked)\n"
-            "  --markers FILE  writes time_s,<label>_x,<label>_y,<label>_z per frame, in the\n"
-            "                  file's POINT:UNITS; invalid samples are written as nan\n"
-            "  --analog FILE   writes time_s,<label>... per analog sample, scaled\n"
-            "                  ((raw - OFFSET) * SCALE * GEN_SCALE)\n"
-            "Labels: characters outside [A-Za-z0-9_] become '_'. Exit 0 ok, 1 internal\n"
-            "error, 2 bad input (the message names the byte offset or parameter).\n");
+    fprintf(fp, "usage: msyn c3d FILE.c3d [--markers MARKERS.csv] [--analog ANALOG.csv] [--list]\n\n"
+                "Reads a C3D file (Intel, DEC or MIPS; integer or float storage) and\n"
+                "  --list          prints its processor, frames, rates, point labels (with\n"
+                "                  their invalid-sample counts), analog channels and events\n"
+                "                  (the default when no output is asked)\n"
+                "  --markers FILE  writes time_s,<label>_x,<label>_y,<label>_z per frame, in the\n"
+                "                  file's POINT:UNITS; invalid samples are written as nan\n"
+                "  --analog FILE   writes time_s,<label>... per analog sample, scaled\n"
+                "                  ((raw - OFFSET) * SCALE * GEN_SCALE)\n"
+                "Labels: characters outside [A-Za-z0-9_] become '_'. Exit 0 ok, 1 internal\n"
+                "error, 2 bad input (the message names the byte offset or parameter).\n");
 }
 
 // A label as a CSV column name: [A-Za-z0-9_] kept, everything else '_'.
@@ -51,8 +50,8 @@ static int fill_table(const msyn_c3d *c, int kind, msyn_table *t)
         names[0] = "time_s";
         for (int i = 0; i < nch; i++)
             for (int k = 0; k < per; k++) {
-                column_name(nm[1 + per * i + k], sizeof nm[0], kind ? c->analog_label[i] : c->point_label[i],
-                            kind ? "" : axis[k]);
+                column_name(nm[1 + per * i + k], sizeof nm[0],
+                            kind ? c->analog_label[i] : c->point_label[i], kind ? "" : axis[k]);
                 names[1 + per * i + k] = nm[1 + per * i + k];
             }
         rc = msyn_table_init(t, rows, cols, names, NULL, NULL);
@@ -64,7 +63,8 @@ static int fill_table(const msyn_c3d *c, int kind, msyn_table *t)
     const double *src = kind ? c->analog : c->points;
     for (int r = 0; r < rows; r++) {
         t->data[(size_t)r * cols] = r / rate;
-        memcpy(&t->data[(size_t)r * cols + 1], src + (size_t)r * (cols - 1), sizeof(double) * (cols - 1));
+        memcpy(&t->data[(size_t)r * cols + 1], src + (size_t)r * (cols - 1),
+               sizeof(double) * (cols - 1));
     }
     return 0;
 }

@@ -12,51 +12,67 @@
 
 static int read_fields(const char *path, json_object *root, msyn_marker_map *m, char *err, size_t n)
 {
-    json_object_object_foreach(root, key, val) {
+    json_object_object_foreach(root, key, val)
+    {
         if (!strcmp(key, "markers")) {
             if (!json_object_is_type(val, json_type_object))
                 return msyn_fail(err, n, MSYN_EINVAL, "%s: markers: must be an object", path);
-            json_object_object_foreach(val, lm, lab) {
+            json_object_object_foreach(val, lm, lab)
+            {
                 int k = 0;
                 while (k < MSYN_LM_COUNT && strcmp(lm, msyn_landmark_names[k]))
                     k++;
+                if (!strcmp(lm, "T1") || !strcmp(lm, "T10")) // the usual stand-ins for C7 and T8
+                    k = lm[2] ? MSYN_LM_T8 : MSYN_LM_C7;
                 if (k == MSYN_LM_COUNT)
-                    return msyn_fail(err, n, MSYN_EINVAL,
-                                     "%s: markers.%s: not a landmark (STER XIPH C7 T8 AC EL EM RS US "
-                                     "MCP2 MCP5 GH)", path, lm);
-                const char *s = json_object_is_type(lab, json_type_string) ? json_object_get_string(lab) : NULL;
+                    return msyn_fail(
+                        err, n, MSYN_EINVAL,
+                        "%s: markers.%s: not a landmark (STER XIPH C7|T1 T8|T10 AC EL EM RS US "
+                        "MCP2 MCP5 GH)",
+                        path, lm);
+                if (m->label[k][0])
+                    return msyn_fail(err, n, MSYN_EINVAL, "%s: markers.%s: %s is given twice", path, lm,
+                                     msyn_landmark_names[k]);
+                const char *s =
+                    json_object_is_type(lab, json_type_string) ? json_object_get_string(lab) : NULL;
                 if (!s || !*s || strlen(s) >= MSYN_C3D_LABEL)
-                    return msyn_fail(err, n, MSYN_EINVAL, "%s: markers.%s: must be a point label (1..%d characters)",
-                                     path, lm, MSYN_C3D_LABEL - 1);
+                    return msyn_fail(err, n, MSYN_EINVAL,
+                                     "%s: markers.%s: must be a point label (1..%d characters)", path,
+                                     lm, MSYN_C3D_LABEL - 1);
                 snprintf(m->label[k], MSYN_C3D_LABEL, "%s", s);
             }
         } else if (!strcmp(key, "max_gap_frames")) {
             if (!json_object_is_type(val, json_type_int) || json_object_get_int(val) < 0 ||
                 json_object_get_int(val) > 1000)
-                return msyn_fail(err, n, MSYN_EINVAL, "%s: max_gap_frames: must be an integer 0..1000", path);
+                return msyn_fail(err, n, MSYN_EINVAL, "%s: max_gap_frames: must be an integer 0..1000",
+                                 path);
             m->max_gap = json_object_get_int(val);
         } else if (!strcmp(key, "gh_below_ac_m")) {
             double v = json_object_get_double(val);
             if (!json_object_is_type(val, json_type_double) && !json_object_is_type(val, json_type_int))
                 v = NAN;
             if (!(v >= 0 && v <= 0.2))
-                return msyn_fail(err, n, MSYN_EINVAL, "%s: gh_below_ac_m: must be a number 0..0.2 (m)", path);
+                return msyn_fail(err, n, MSYN_EINVAL, "%s: gh_below_ac_m: must be a number 0..0.2 (m)",
+                                 path);
             m->gh_below_ac = v;
         } else if (!strcmp(key, "lab_up")) {
-            const char *s = json_object_is_type(val, json_type_string) ? json_object_get_string(val) : "";
+            const char *s =
+                json_object_is_type(val, json_type_string) ? json_object_get_string(val) : "";
             if (strcmp(s, "+Z") && strcmp(s, "+Y"))
                 return msyn_fail(err, n, MSYN_EINVAL, "%s: lab_up: must be \"+Z\" or \"+Y\"", path);
             m->lab_up = s[1] == 'Z' ? 2 : 1;
         } else if (strcmp(key, "comment")) {
-            return msyn_fail(err, n, MSYN_EINVAL,
-                             "%s: %s: unknown field (markers, max_gap_frames, gh_below_ac_m, lab_up, comment)",
-                             path, key);
+            return msyn_fail(
+                err, n, MSYN_EINVAL,
+                "%s: %s: unknown field (markers, max_gap_frames, gh_below_ac_m, lab_up, comment)", path,
+                key);
         }
     }
     for (int k = 0; k < MSYN_LM_GH; k++)
         if (!m->label[k][0])
-            return msyn_fail(err, n, MSYN_EINVAL, "%s: markers.%s: missing (every landmark but GH is needed)",
-                             path, msyn_landmark_names[k]);
+            return msyn_fail(err, n, MSYN_EINVAL,
+                             "%s: markers.%s: missing (every landmark but GH is needed)", path,
+                             msyn_landmark_names[k]);
     return 0;
 }
 
@@ -72,7 +88,8 @@ int msyn_marker_map_read(const char *path, msyn_marker_map *m, char *err, size_t
     json_object *root = json_tokener_parse_verbose(buf, &jerr);
     free(buf);
     if (!root)
-        return msyn_fail(err, n, MSYN_EPARSE, "%s: JSON syntax error: %s", path, json_tokener_error_desc(jerr));
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: JSON syntax error: %s", path,
+                         json_tokener_error_desc(jerr));
     if (!json_object_is_type(root, json_type_object))
         rc = msyn_fail(err, n, MSYN_EPARSE, "%s: the top level must be an object", path);
     else
@@ -84,7 +101,10 @@ int msyn_marker_map_read(const char *path, msyn_marker_map *m, char *err, size_t
 // Metres per point unit (POINT:UNITS), or 0 if unknown.
 static double unit_scale(const char *units)
 {
-    return !strcasecmp(units, "mm") ? 1e-3 : !strcasecmp(units, "cm") ? 1e-2 : !strcasecmp(units, "m") ? 1 : 0;
+    return !strcasecmp(units, "mm")   ? 1e-3
+           : !strcasecmp(units, "cm") ? 1e-2
+           : !strcasecmp(units, "m")  ? 1
+                                      : 0;
 }
 
 // Landmark trajectories (n x COUNT x 3, metres, lab axes), gaps filled.
@@ -108,7 +128,8 @@ static int landmarks(const msyn_c3d *c, const msyn_marker_map *m, const char *cp
         for (int f = 0; f < c->n_frames; f++) {
             int missing = 0;
             for (int d = 0; d < 3; d++) {
-                y[(size_t)f * 3 * MSYN_LM_COUNT + d] = c->points[((size_t)f * c->n_points + p) * 3 + d] * s;
+                y[(size_t)f * 3 * MSYN_LM_COUNT + d] =
+                    c->points[((size_t)f * c->n_points + p) * 3 + d] * s;
                 missing |= isnan(y[(size_t)f * 3 * MSYN_LM_COUNT + d]);
             }
             filled[k] += missing;
@@ -151,8 +172,9 @@ int msyn_arm_motion_from_c3d(const msyn_c3d *c, const msyn_marker_map *m, const 
         double *q = out->q + f * MSYN_ISB_DOF, *r = out->root + 3 * f;
         if (msyn_isb_arm_angles(p, has_gh, m->gh_below_ac, f ? q - MSYN_ISB_DOF : NULL, q) ||
             msyn_isb_frames(p, has_gh, m->gh_below_ac, T, U, F, H)) {
-            rc = msyn_fail(err, n, MSYN_EINVAL, "%s: frame %d: landmarks coincide, a segment frame is undefined",
-                           cp, c->first_frame + (int)f);
+            rc = msyn_fail(err, n, MSYN_EINVAL,
+                           "%s: frame %d: landmarks coincide, a segment frame is undefined", cp,
+                           c->first_frame + (int)f);
             break;
         }
         msyn_rot_mul(L, T, R);

@@ -194,7 +194,9 @@ static void putf(wbuf *b, size_t off, double v)
     memcpy(&u, &f, 4);
     uint8_t le[4] = {(uint8_t)u, (uint8_t)(u >> 8), (uint8_t)(u >> 16), (uint8_t)(u >> 24)};
     for (int k = 0; k < 4; k++)
-        b->d[off + k] = b->proc == MSYN_C3D_MIPS ? le[3 - k] : b->proc == MSYN_C3D_DEC ? le[k ^ 2] : le[k];
+        b->d[off + k] = b->proc == MSYN_C3D_MIPS  ? le[3 - k]
+                        : b->proc == MSYN_C3D_DEC ? le[k ^ 2]
+                                                  : le[k];
 }
 
 // Append one parameter record at *pos: name, group id, type, dims, data (nums or text).
@@ -238,9 +240,18 @@ typedef struct synth {
 } synth;
 
 // Point p of frame f (mm) and whether it is valid; analog raw value of sample s, channel a.
-static double synth_point(int f, int p, int k) { return 100.0 * (p + 1) + 10.0 * k + 0.5 * (f % 50) - 3.25; }
-static int synth_valid(int f, int p) { return (f + p) % 7 != 3; }
-static int synth_raw(int s, int a) { return ((s * 37 + a * 101) % 2001) - 1000; }
+static double synth_point(int f, int p, int k)
+{
+    return 100.0 * (p + 1) + 10.0 * k + 0.5 * (f % 50) - 3.25;
+}
+static int synth_valid(int f, int p)
+{
+    return (f + p) % 7 != 3;
+}
+static int synth_raw(int s, int a)
+{
+    return ((s * 37 + a * 101) % 2001) - 1000;
+}
 
 static void write_synth(wbuf *b, const synth *y, const char *path)
 {
@@ -360,7 +371,10 @@ static void check_synth(const synth *y, const char *path)
     assert_true(c.point_rate == 50 && c.analog_rate == 50.0 * y->ratio);
     assert_string_equal(c.point_label[0], "M1");
     assert_string_equal(c.point_label[2], "MK3");
-    assert_string_equal(c.analog_label[y->n_analog - 1], y->n_analog == 1 ? "EA1" : y->n_analog == 2 ? "EA2" : y->n_analog == 3 ? "EA3" : "EA4");
+    assert_string_equal(c.analog_label[y->n_analog - 1], y->n_analog == 1   ? "EA1"
+                                                         : y->n_analog == 2 ? "EA2"
+                                                         : y->n_analog == 3 ? "EA3"
+                                                                            : "EA4");
     assert_int_equal(c.n_events, 1);
     assert_string_equal(c.event[0].label, "Foot Strike");
     assert_string_equal(c.event[0].context, "Right");
@@ -394,12 +408,9 @@ static void synthetic(void **s)
     (void)s;
     static wbuf b;
     static const synth cases[] = {
-        {MSYN_C3D_INTEL, 0, 40, 3, 4, 3, 0, 0.05, 1.0},
-        {MSYN_C3D_INTEL, 1, 40, 4, 2, 2, 0, 0.1, 2.0},
-        {MSYN_C3D_MIPS, 0, 30, 3, 3, 4, 0, 0.05, 0.5},
-        {MSYN_C3D_MIPS, 1, 30, 3, 3, 1, 0, 0.1, 1.0},
-        {MSYN_C3D_DEC, 0, 25, 5, 2, 2, 1, 0.02, 1.0},
-        {MSYN_C3D_DEC, 1, 25, 3, 4, 2, 0, 0.1, 3.0},
+        {MSYN_C3D_INTEL, 0, 40, 3, 4, 3, 0, 0.05, 1.0}, {MSYN_C3D_INTEL, 1, 40, 4, 2, 2, 0, 0.1, 2.0},
+        {MSYN_C3D_MIPS, 0, 30, 3, 3, 4, 0, 0.05, 0.5},  {MSYN_C3D_MIPS, 1, 30, 3, 3, 1, 0, 0.1, 1.0},
+        {MSYN_C3D_DEC, 0, 25, 5, 2, 2, 1, 0.02, 1.0},   {MSYN_C3D_DEC, 1, 25, 3, 4, 2, 0, 0.1, 3.0},
     };
     char path[256];
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -407,7 +418,8 @@ static void synthetic(void **s)
         write_synth(&b, &cases[i], path);
         // The header's frame rate, 50.0, by hand: IEEE 0x42480000; VAX F (bias 128,
         // hidden bit at 0.5) words 0x4348 0x0000, each little-endian.
-        static const uint8_t rate[4][4] = {{0}, {0, 0, 0x48, 0x42}, {0x48, 0x43, 0, 0}, {0x42, 0x48, 0, 0}};
+        static const uint8_t rate[4][4] = {
+            {0}, {0, 0, 0x48, 0x42}, {0x48, 0x43, 0, 0}, {0x42, 0x48, 0, 0}};
         assert_memory_equal(b.d + 20, rate[cases[i].proc], 4);
         check_synth(&cases[i], path);
     }

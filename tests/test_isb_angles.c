@@ -51,7 +51,8 @@ static void rig_init(rig *g)
     double *q0 = calloc((size_t)g->sk->n_dof, sizeof(double));
     msyn_skeleton_set_pose(g->sk, q0, NULL);
     free(q0);
-    int th = msyn_skeleton_find_body(g->sk, "thorax"), ua = msyn_skeleton_find_body(g->sk, "r_upper_arm");
+    int th = msyn_skeleton_find_body(g->sk, "thorax"),
+        ua = msyn_skeleton_find_body(g->sk, "r_upper_arm");
     int fa = msyn_skeleton_find_body(g->sk, "r_forearm"), ha = msyn_skeleton_find_body(g->sk, "r_hand");
     assert_true(th > 0 && ua > 0 && fa > 0 && ha > 0);
     double top[3], gh[3], el[3], wr[3];
@@ -61,11 +62,16 @@ static void rig_init(rig *g)
     msyn_skeleton_joint_centre(g->sk, ha, wr);
     // Reference-pose positions (world: x forward, y left, z up; the right arm at y < 0).
     double ref[MSYN_LM_COUNT][3] = {
-        [MSYN_LM_STER] = {0.08, 0, top[2] - 0.02}, [MSYN_LM_C7] = {-0.06, 0, top[2]},
-        [MSYN_LM_XIPH] = {0.10, 0, top[2] - 0.20}, [MSYN_LM_T8] = {-0.08, 0, top[2] - 0.16},
-        [MSYN_LM_AC] = {gh[0], gh[1], gh[2] + 0.05}, [MSYN_LM_GH] = {gh[0], gh[1], gh[2]},
-        [MSYN_LM_EL] = {el[0], el[1] - 0.03, el[2]}, [MSYN_LM_EM] = {el[0], el[1] + 0.03, el[2]},
-        [MSYN_LM_RS] = {wr[0], wr[1] - 0.025, wr[2]}, [MSYN_LM_US] = {wr[0], wr[1] + 0.025, wr[2]},
+        [MSYN_LM_STER] = {0.08, 0, top[2] - 0.02},
+        [MSYN_LM_C7] = {-0.06, 0, top[2]},
+        [MSYN_LM_XIPH] = {0.10, 0, top[2] - 0.20},
+        [MSYN_LM_T8] = {-0.08, 0, top[2] - 0.16},
+        [MSYN_LM_AC] = {gh[0], gh[1], gh[2] + 0.05},
+        [MSYN_LM_GH] = {gh[0], gh[1], gh[2]},
+        [MSYN_LM_EL] = {el[0], el[1] - 0.03, el[2]},
+        [MSYN_LM_EM] = {el[0], el[1] + 0.03, el[2]},
+        [MSYN_LM_RS] = {wr[0], wr[1] - 0.025, wr[2]},
+        [MSYN_LM_US] = {wr[0], wr[1] + 0.025, wr[2]},
         [MSYN_LM_MCP2] = {wr[0], wr[1] - 0.03, wr[2] - 0.08}, // their midpoint on the hand's axis
         [MSYN_LM_MCP5] = {wr[0], wr[1] + 0.03, wr[2] - 0.07},
     };
@@ -202,8 +208,9 @@ static void gap_filling(void **s)
 // A C3D recording of the rig (mm, lab +Z up = the skeleton's world) with its landmark labels.
 static void rig_c3d(rig *g, int nf, msyn_c3d *c, double *truth, double *root_truth)
 {
-    static const char *const labels[MSYN_LM_COUNT] = {"S:IJ", "S:PX", "S:C7", "S:T8", "S:ACR", "S:LEPI",
-                                                      "S:MEPI", "S:RSTY", "S:USTY", "S:M2", "S:M5", "S:GHC"};
+    static const char *const labels[MSYN_LM_COUNT] = {"S:IJ",   "S:PX",   "S:C7",   "S:T8",
+                                                      "S:ACR",  "S:LEPI", "S:MEPI", "S:RSTY",
+                                                      "S:USTY", "S:M2",   "S:M5",   "S:GHC"};
     memset(c, 0, sizeof *c);
     c->n_frames = nf, c->n_points = MSYN_LM_COUNT, c->point_rate = 100, c->first_frame = 1;
     snprintf(c->point_units, sizeof c->point_units, "mm");
@@ -235,8 +242,9 @@ static void write_text(const char *name, const char *text)
     fclose(fp);
 }
 
-#define MAP_MARKERS                                                                                         \
-    "\"STER\": \"IJ\", \"XIPH\": \"PX\", \"C7\": \"C7\", \"T8\": \"T8\", \"AC\": \"ACR\", \"EL\": \"LEPI\", " \
+#define MAP_MARKERS                                                                                     \
+    "\"STER\": \"IJ\", \"XIPH\": \"PX\", \"C7\": \"C7\", \"T8\": \"T8\", \"AC\": \"ACR\", \"EL\": "     \
+    "\"LEPI\", "                                                                                        \
     "\"EM\": \"MEPI\", \"RS\": \"RSTY\", \"US\": \"USTY\", \"MCP2\": \"M2\""
 
 static void through_map(void **s)
@@ -286,10 +294,12 @@ static void through_map(void **s)
     msyn_arm_motion_free(&mo);
     // A gap of 11 frames: the marker and the frames (1-based) are named.
     c.points[((size_t)210 * MSYN_LM_COUNT + MSYN_LM_MCP5) * 3] = NAN;
-    assert_int_equal(msyn_arm_motion_from_c3d(&c, &map, "rig.c3d", mp, &mo, err, sizeof err), MSYN_EINVAL);
+    assert_int_equal(msyn_arm_motion_from_c3d(&c, &map, "rig.c3d", mp, &mo, err, sizeof err),
+                     MSYN_EINVAL);
     assert_non_null(strstr(err, "rig.c3d: S:M5 (MCP5): missing in frames 201..211 (11 frames)"));
     // Unless the map allows it.
-    write_text("map15.json", "{\"markers\": {" MAP_MARKERS ", \"MCP5\": \"M5\"}, \"max_gap_frames\": 15}");
+    write_text("map15.json",
+               "{\"markers\": {" MAP_MARKERS ", \"MCP5\": \"M5\"}, \"max_gap_frames\": 15}");
     snprintf(mp, sizeof mp, "%s/map15.json", test_dir);
     assert_int_equal(msyn_marker_map_read(mp, &map, err, sizeof err), 0);
     assert_int_equal(msyn_arm_motion_from_c3d(&c, &map, "rig.c3d", mp, &mo, err, sizeof err), 0);
@@ -298,7 +308,8 @@ static void through_map(void **s)
     write_text("bad1.json", "{\"markers\": {" MAP_MARKERS ", \"MCP5\": \"NOPE\"}}");
     snprintf(mp, sizeof mp, "%s/bad1.json", test_dir);
     assert_int_equal(msyn_marker_map_read(mp, &map, err, sizeof err), 0);
-    assert_int_equal(msyn_arm_motion_from_c3d(&c, &map, "rig.c3d", mp, &mo, err, sizeof err), MSYN_EINVAL);
+    assert_int_equal(msyn_arm_motion_from_c3d(&c, &map, "rig.c3d", mp, &mo, err, sizeof err),
+                     MSYN_EINVAL);
     assert_non_null(strstr(err, "bad1.json: markers.MCP5: 'NOPE' is not a point label of rig.c3d"));
     write_text("bad2.json", "{\"markers\": {" MAP_MARKERS "}}");
     snprintf(mp, sizeof mp, "%s/bad2.json", test_dir);
@@ -308,6 +319,20 @@ static void through_map(void **s)
     snprintf(mp, sizeof mp, "%s/bad3.json", test_dir);
     assert_int_equal(msyn_marker_map_read(mp, &map, err, sizeof err), MSYN_EINVAL);
     assert_non_null(strstr(err, "bad3.json: markers.ELBOW: not a landmark"));
+    // T1 and T10 stand for C7 and T8; a landmark given twice is refused.
+    write_text(
+        "t1.json",
+        "{\"markers\": {\"STER\": \"IJ\", \"XIPH\": \"PX\", \"T1\": \"C7\", \"T10\": \"T8\", "
+        "\"AC\": \"ACR\", \"EL\": \"LEPI\", \"EM\": \"MEPI\", \"RS\": \"RSTY\", \"US\": \"USTY\", "
+        "\"MCP2\": \"M2\", \"MCP5\": \"M5\"}}");
+    snprintf(mp, sizeof mp, "%s/t1.json", test_dir);
+    assert_int_equal(msyn_marker_map_read(mp, &map, err, sizeof err), 0);
+    assert_string_equal(map.label[MSYN_LM_C7], "C7");
+    assert_string_equal(map.label[MSYN_LM_T8], "T8");
+    write_text("twice.json", "{\"markers\": {" MAP_MARKERS ", \"MCP5\": \"M5\", \"T10\": \"T8\"}}");
+    snprintf(mp, sizeof mp, "%s/twice.json", test_dir);
+    assert_int_equal(msyn_marker_map_read(mp, &map, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "twice.json: markers.T10: T8 is given twice"));
     write_text("bad4.json", "{\"markers\": {" MAP_MARKERS ", \"MCP5\": \"M5\"}, \"lab_up\": \"-Z\"}");
     snprintf(mp, sizeof mp, "%s/bad4.json", test_dir);
     assert_int_equal(msyn_marker_map_read(mp, &map, err, sizeof err), MSYN_EINVAL);
@@ -349,8 +374,16 @@ static void pyomeca_cli(void **s)
     (void)s;
     assert_int_equal(test_cli_run("angles models/data/pyomeca/markers_analogs.c3d --map "
                                   "models/data/pyomeca/markers_analogs_map.json --out $D/target.csv "
-                                  "--kinematics $D/k.csv"),
+                                  "--kinematics $D/k.csv --plot $D/angles.png"),
                      0);
+    char png[256];
+    snprintf(png, sizeof png, "%s/angles.png", test_dir);
+    FILE *fp = fopen(png, "rb");
+    unsigned char magic[4] = {0};
+    assert_non_null(fp);
+    assert_int_equal(fread(magic, 1, 4, fp), 4);
+    fclose(fp);
+    assert_memory_equal(magic, "\x89PNG", 4);
     double lo, hi;
     assert_int_equal(csv_range("target.csv", 2, &lo, &hi), 580);
     // A seated box lift: the elbow flexes from near straight past a right angle.
@@ -358,9 +391,10 @@ static void pyomeca_cli(void **s)
     assert_true(lo > 0 && lo < 40 && hi > 90 && hi < 150);
     assert_int_equal(csv_range("k.csv", 4, &lo, &hi), 580);
     // The default gap limit refuses STYLu's 14-frame gap.
-    write_text("py10.json", "{\"markers\": {\"STER\": \"STER\", \"XIPH\": \"XIPH\", \"C7\": \"T1\", \"T8\": \"T10\", "
-                            "\"AC\": \"CLAV_AC\", \"EL\": \"EPICl\", \"EM\": \"EPICm\", \"RS\": \"STYLr\", "
-                            "\"US\": \"STYLu\", \"MCP2\": \"INDEX\", \"MCP5\": \"LASTC\"}}");
+    write_text("py10.json",
+               "{\"markers\": {\"STER\": \"STER\", \"XIPH\": \"XIPH\", \"C7\": \"T1\", \"T8\": \"T10\", "
+               "\"AC\": \"CLAV_AC\", \"EL\": \"EPICl\", \"EM\": \"EPICm\", \"RS\": \"STYLr\", "
+               "\"US\": \"STYLu\", \"MCP2\": \"INDEX\", \"MCP5\": \"LASTC\"}}");
     assert_int_equal(test_cli_run("angles models/data/pyomeca/markers_analogs.c3d --map $D/py10.json "
                                   "--out $D/t10.csv"),
                      2);

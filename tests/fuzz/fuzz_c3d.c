@@ -14,7 +14,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int rc = msyn_c3d_parse(data, size, "fuzz.c3d", &c, err, sizeof err);
     FUZZ_CHECK(rc == 0 || rc == MSYN_EPARSE || rc == MSYN_ENOMEM);
     if (rc == MSYN_EPARSE)
-        FUZZ_CHECK(strstr(err, "fuzz.c3d: ") == err && (strstr(err, "byte ") || strstr(err, "parameter ")));
+        FUZZ_CHECK(strstr(err, "fuzz.c3d: ") == err &&
+                   (strstr(err, "byte ") || strstr(err, "parameter ")));
     if (rc == 0) {
         FUZZ_CHECK(c.processor >= MSYN_C3D_INTEL && c.processor <= MSYN_C3D_MIPS);
         FUZZ_CHECK(c.n_frames >= 1 && c.n_points >= 0 && c.n_analog >= 0 && c.point_rate > 0);
