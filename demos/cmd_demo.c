@@ -12,7 +12,7 @@
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: msyn demo [--out DIR] [--report FILE.json] [--data DIR]\n\n"
+            "usage: msyn demo [--out DIR] [--report FILE.json] [--data DIR] [--glb FILE.glb]\n\n"
             "The synergy-driven forward-dynamics pipeline on the bundled recorded twin\n"
             "(" TWIN ", made by `msyn twin --seed 1`): synergies extracted from its EMG\n"
             "(22 throws), a raw replay with the default muscles, calibration of F0, l_mr, r,\n"
@@ -22,7 +22,8 @@ static void help(FILE *fp)
             "calibrated parameters in the report.\n"
             "  --out DIR          outputs (default out/demo)\n"
             "  --report FILE.json the report (default DIR/report.json)\n"
-            "  --data DIR         another twin (from `msyn twin --seed S --out DIR`)\n");
+            "  --data DIR         another twin (from `msyn twin --seed S --out DIR`)\n"
+            "  --glb FILE.glb     also the run as glTF 2.0 (`msyn export DIR --glb` makes the same)\n");
 }
 
 int msyn_cmd_demo(int argc, char **argv)
@@ -33,6 +34,7 @@ int msyn_cmd_demo(int argc, char **argv)
     static const struct option opts[] = {{"out", required_argument, 0, 'o'},
                                          {"report", required_argument, 0, 'r'},
                                          {"data", required_argument, 0, 'd'},
+                                         {"glb", required_argument, 0, 'g'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     optind = 1;
@@ -43,6 +45,8 @@ int msyn_cmd_demo(int argc, char **argv)
             job.report = optarg;
         else if (c == 'd')
             data = optarg;
+        else if (c == 'g')
+            job.glb = optarg;
         else if (c == 'h')
             return help(stdout), MSYN_EXIT_OK;
         else

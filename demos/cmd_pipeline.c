@@ -14,7 +14,7 @@ static void help(FILE *fp)
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
             "                     [--params P.json] [--synergy-count N] [--hold-arm] [--dt S]\n"
             "                     [--dof-weights balanced|equal] [--passes N]\n"
-            "                     --out DIR [--report FILE.json]\n\n"
+            "                     --out DIR [--report FILE.json] [--glb FILE.glb]\n\n"
             "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
             "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
             "per-interval C(t) adaptation (eq. 13); r2 and RMSE per DOF at each stage.\n"
@@ -55,8 +55,10 @@ static void help(FILE *fp)
             "  --dt S              simulation step (default 0.002 s; must divide the target's period)\n"
             "  --out DIR           report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv,\n"
             "                      params_calibrated.json, angles_<stage>.png, coefficients.png,\n"
-            "                      synergies.png\n"
-            "  --report FILE.json  the report elsewhere\n");
+            "                      synergies.png, bodies.json + bodies.csv (every body's pose per\n"
+            "                      sample: `msyn export`, `msyn view`)\n"
+            "  --report FILE.json  the report elsewhere\n"
+            "  --glb FILE.glb      also the run as glTF 2.0 (`msyn export DIR --glb` makes the same)\n");
 }
 
 enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES };
@@ -131,7 +133,7 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         {"synergy-count", required_argument, 0, O_COUNT}, {"out", required_argument, 0, 'o'},
         {"report", required_argument, 0, 'r'},     {"hold-arm", no_argument, 0, O_HOLD},
         {"dt", required_argument, 0, O_DT},        {"dof-weights", required_argument, 0, O_WEIGHTS},
-        {"passes", required_argument, 0, O_PASSES},
+        {"passes", required_argument, 0, O_PASSES}, {"glb", required_argument, 0, 'g'},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
@@ -148,6 +150,7 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         case 'p': job->params = optarg; break;
         case 'o': job->out = optarg; break;
         case 'r': job->report = optarg; break;
+        case 'g': job->glb = optarg; break;
         case O_HOLD: job->hold_arm = 1; break;
         case O_WEIGHTS: case 'f': case 'T': case O_DT: case O_PASSES: case O_COUNT: case 'm':
         case O_ADAPT:

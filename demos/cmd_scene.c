@@ -10,29 +10,34 @@
 #include <json.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static void help(FILE *fp)
 {
     fprintf(fp,
             "usage: msyn scene [--duration S] [--friction MU] [--boxes N] [--period S]\n"
-            "                  [--push S] --out DIR\n\n"
+            "                  [--push S] [--glb FILE.glb] --out DIR\n\n"
             "The bench arm's six muscles swing it (m1 0.8, m4 0.4 for --push s every --period s)\n"
             "into a stack of boxes and a hanging pendulum; writes DIR/scene.csv (angles, per\n"
             "muscle activation/force/length, contacts, energy, muscle work at 100 Hz) and\n"
-            "DIR/scene.json (contact counts, energy bound, activation and force ranges).\n"
+            "DIR/scene.json (contact counts, energy bound, activation and force ranges), and\n"
+            "DIR/bodies.json + bodies.csv (every body's pose at 100 Hz: `msyn export`, `msyn view`).\n"
             "  --duration S   simulated time (default 6)\n"
             "  --friction MU  Coulomb friction of every contact (default 0.6)\n"
-            "  --boxes N      boxes in the stack, 0..16 (default 6)\n");
+            "  --boxes N      boxes in the stack, 0..16 (default 6)\n"
+            "  --glb FILE.glb also the run as glTF 2.0 (as `msyn export DIR --glb`)\n");
 }
 
 // The options into d and *out; -1 to go on, else the exit status.
-static int parse_args(msyn_scene_job_def *d, const char **out, int argc, char **argv)
+static int parse_args(msyn_scene_job_def *d, const char **out, const char **glb, int argc,
+                      char **argv)
 {
     static const struct option opts[] = {
         {"duration", required_argument, 0, 'd'}, {"friction", required_argument, 0, 'f'},
         {"boxes", required_argument, 0, 'b'},    {"period", required_argument, 0, 'p'},
         {"push", required_argument, 0, 'u'},     {"out", required_argument, 0, 'o'},
-        {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
+        {"help", no_argument, 0, 'h'},           {"glb", required_argument, 0, 'g'},
+        {0, 0, 0, 0}};
     optind = 1;
     long nb;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
@@ -47,6 +52,7 @@ static int parse_args(msyn_scene_job_def *d, const char **out, int argc, char **
                 d->scene.n_boxes = (int)nb;
             break;
         case 'o': *out = optarg; break;
+        case 'g': *glb = optarg; break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
         default: help(stderr); return MSYN_EXIT_BAD_INPUT;
         }
@@ -101,22 +107,33 @@ static int write_outputs(const msyn_scene_job_def *d, const msyn_scene_job_resul
 int msyn_cmd_scene(int argc, char **argv)
 {
     msyn_scene_job_def d = msyn_default_scene_job_def();
-    const char *out = NULL;
-    int status = parse_args(&d, &out, argc, argv);
+    const char *out = NULL, *glb = NULL;
+    int status = parse_args(&d, &out, &glb, argc, argv);
     if (status >= 0)
         return status;
     char err[512];
     msyn_scene_job_result r;
+    run_bodies bodies;
+    memset(&bodies, 0, sizeof bodies);
+    d.record = &bodies;
     int rc = msyn_scene_job_run(&d, &r, err, sizeof err);
     if (rc) {
+        run_bodies_free(&bodies);
         fprintf(stderr, "msyn scene: %s\n", err);
         return rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
     }
     if (msyn_cli_mkdir("scene", out)) {
         msyn_scene_job_free(&r);
+        run_bodies_free(&bodies);
         return MSYN_EXIT_BAD_INPUT;
     }
     rc = write_outputs(&d, &r, out, err, sizeof err);
+    if (!rc)
+        rc = run_bodies_write(&bodies, out, err, sizeof err);
+    msyn_gltf_motion m = run_bodies_motion(&bodies);
+    if (!rc && glb)
+        rc = msyn_gltf_write(&m, glb, err, sizeof err);
+    run_bodies_free(&bodies);
     if (rc)
         fprintf(stderr, "msyn scene: %s\n", err);
     else

@@ -9,6 +9,7 @@
 #include "csv_table.h"
 #include "param_file.h"
 #include "simulation.h"
+#include "skeleton_bodies.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -23,7 +24,7 @@ static void help(FILE *fp)
             "         (--activations A.csv | --excitations U.csv | --synergies W.csv --coeffs C.csv)\n"
             "         [--kinematics K.csv | --bvh F.bvh] [--dt S] [--duration S] [--q0 S,E,W]\n"
             "         [--lock DOF,...] [--rate HZ] [--hold]\n"
-            "         --out traj.csv\n\n"
+            "         [--glb FILE.glb] --out traj.csv\n\n"
             "Forward simulation of the muscle layer from given inputs, no optimizer.\n"
             "  --model arm          the bench arm: three hinge links, shoulder fixed at 1.5 m,\n"
             "                       hanging straight down at zero angles; skeleton: the 21-body\n"
@@ -45,7 +46,10 @@ static void help(FILE *fp)
             "  --rate HZ            output samples per second (default 100)\n"
             "  --hold               hold inputs between samples (default: linear interpolation)\n"
             "  --out traj.csv       time_s, the three flexion angles (deg) and rates (deg/s), and\n"
-            "                       per muscle activation, force (N), fibre length (m), torque (N m)\n");
+            "                       per muscle activation, force (N), fibre length (m), torque (N m);\n"
+            "                       beside it (its folder) bodies.json + bodies.csv: every body's pose\n"
+            "                       per sample (`msyn export`, `msyn view` on that folder)\n"
+            "  --glb FILE.glb       also the run as glTF 2.0 (as `msyn export DIR --glb`)\n");
 }
 
 // The skeleton's other DOF follow the kinematics (or rest in the reference pose).
@@ -76,7 +80,28 @@ static int skeleton_step(void *ctx, double t, double dt)
 typedef struct recorder {
     int n_cols, rows, cap;
     double *data;
+    run_bodies bodies;          // every body per sample (bodies.csv)
+    const dBodyID *body;
+    int muscle_dof[MSYN_PARAMS_MAX_MUSCLES]; // flexion DOF each muscle acts on, or -1
 } recorder;
+
+// The bodies' poses, the flexion angles and each DOF's largest activation.
+static int record_bodies(recorder *r, double t, const msyn_state *st, const msyn_rig *rig)
+{
+    run_bodies *rb = &r->bodies;
+    double *pq = malloc(sizeof(double) * 7 * (size_t)rb->n_bodies), cv[6] = {0};
+    if (!pq)
+        return MSYN_ENOMEM;
+    msyn_gltf_sample_bodies(r->body, rb->n_bodies, pq, pq + 3 * rb->n_bodies);
+    for (int k = 0; k < 3; k++)
+        cv[k] = dJointGetHingeAngle(rig->dof[k]) * 180.0 / M_PI;
+    for (int i = 0; i < st->n_muscles; i++)
+        if (r->muscle_dof[i] >= 0)
+            cv[3 + r->muscle_dof[i]] = fmax(cv[3 + r->muscle_dof[i]], st->activation[i]);
+    int rc = run_bodies_add(rb, t, pq, pq + 3 * rb->n_bodies, cv);
+    free(pq);
+    return rc;
+}
 
 static int record(void *ctx, double t, const msyn_model *m, const msyn_state *st, const msyn_rig *rig)
 {
@@ -100,7 +125,7 @@ static int record(void *ctx, double t, const msyn_model *m, const msyn_state *st
         *row++ = st->fiber_length[i];
         *row++ = st->torque[i];
     }
-    return 0;
+    return r->body ? record_bodies(r, t, st, rig) : 0;
 }
 
 // The input table's columns, in the model's muscle order, checked to lie in [lo, hi].
@@ -195,7 +220,7 @@ static int parse_q0(const char *text, double q0[3])
 
 // The command line.
 typedef struct sim_args {
-    const char *model_name, *params, *acts, *excs, *syn, *coeffs, *out, *kin_csv, *bvh;
+    const char *model_name, *params, *acts, *excs, *syn, *coeffs, *out, *kin_csv, *bvh, *glb;
     double dt, duration, rate, q0deg[3];
     int hold, locked[3];
 } sim_args;
@@ -219,6 +244,7 @@ typedef struct sim_job {
 static void free_job(sim_job *j)
 {
     free(j->rec.data);
+    run_bodies_free(&j->rec.bodies);
     msyn_state_destroy(j->st);
     msyn_model_destroy(j->model);
     if (j->sr.sk)
@@ -243,6 +269,7 @@ static int parse_option(sim_args *a, int c, const char *arg)
     case 'w': a->syn = arg; return 0;
     case 'c': a->coeffs = arg; return 0;
     case 'o': a->out = arg; return 0;
+    case 'G': a->glb = arg; return 0;
     case 'H': a->hold = 1; return 0;
     case 'k': a->kin_csv = arg; return 0;
     case 'b': a->bvh = arg; return 0;
@@ -273,7 +300,8 @@ static int parse_args(sim_args *a, int argc, char **argv)
         {"dt", required_argument, 0, 't'},          {"duration", required_argument, 0, 'd'},
         {"q0", required_argument, 0, 'q'},          {"rate", required_argument, 0, 'r'},
         {"hold", no_argument, 0, 'H'},              {"out", required_argument, 0, 'o'},
-        {"help", no_argument, 0, 'h'},              {0, 0, 0, 0}};
+        {"help", no_argument, 0, 'h'},              {"glb", required_argument, 0, 'G'},
+        {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
         int status = parse_option(a, c, optarg);
@@ -497,6 +525,59 @@ static int write_output(sim_job *j)
     return 0;
 }
 
+// The bodies to record: the skeleton's segments or the bench arm's links; 0 or an exit status.
+static int setup_bodies(sim_job *j)
+{
+    static const char *const curves[6] = {"shoulder_deg", "elbow_deg", "wrist_deg",
+                                          "activation_shoulder", "activation_elbow", "activation_wrist"};
+    static const char *const links[3] = {"r_upper_arm", "r_forearm", "r_hand"};
+    static const int act[3] = {3, 4, 5};
+    recorder *r = &j->rec;
+    int rc;
+    for (int i = 0; i < j->ps.n_muscles; i++) {
+        r->muscle_dof[i] = -1;
+        for (int d = 0; d < 3; d++)
+            if (!strcmp(j->ps.joints[i], msyn_arm_dof_names[d]))
+                r->muscle_dof[i] = d;
+    }
+    if (j->skeleton) {
+        rc = skeleton_bodies_init(&r->bodies, j->sr.sk, 0, NULL, 0, curves, 6, act);
+        r->body = j->sr.sk->body;
+    } else {
+        msyn_gltf_body b[MSYN_BENCH_LINKS];
+        for (int i = 0; i < MSYN_BENCH_LINKS; i++) {
+            b[i] = msyn_gltf_default_body(links[i], MSYN_GLTF_CAPSULE, msyn_bench_radius[i],
+                                          msyn_bench_length[i], 0);
+            b[i].activation_curve = act[i];
+            run_bodies_paint(b + i);
+        }
+        rc = run_bodies_init(&r->bodies, b, MSYN_BENCH_LINKS, curves, 6, 3);
+        r->body = j->arm.body;
+    }
+    if (rc)
+        fprintf(stderr, "msyn simulate: out of memory\n");
+    return rc ? MSYN_EXIT_INTERNAL : 0;
+}
+
+// bodies.json + bodies.csv in the folder of --out, and --glb; 0 or an exit status.
+static int write_bodies(sim_job *j)
+{
+    char dir[4096], err[512];
+    snprintf(dir, sizeof dir, "%s", j->a.out);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = 0;
+    else
+        snprintf(dir, sizeof dir, ".");
+    int rc = run_bodies_write(&j->rec.bodies, dir, err, sizeof err);
+    msyn_gltf_motion m = run_bodies_motion(&j->rec.bodies);
+    if (!rc && j->a.glb)
+        rc = msyn_gltf_write(&m, j->a.glb, err, sizeof err);
+    if (rc)
+        fprintf(stderr, "msyn simulate: %s\n", err);
+    return rc ? MSYN_EXIT_INTERNAL : 0;
+}
+
 // Parse, load, build, simulate, write; the exit status.
 static int simulate_main(sim_job *j, int argc, char **argv)
 {
@@ -516,10 +597,10 @@ static int simulate_main(sim_job *j, int argc, char **argv)
         return status;
     j->skeleton = !strcmp(j->a.model_name, "skeleton");
     double duration = j->a.duration >= 0 ? j->a.duration : j->times[j->in.n_rows - 1];
-    if ((status = make_rig(j, duration)) || (status = make_model(j)))
+    if ((status = make_rig(j, duration)) || (status = make_model(j)) || (status = setup_bodies(j)))
         return status;
     set_start(j);
-    if ((status = run(j, duration)) || (status = write_output(j)))
+    if ((status = run(j, duration)) || (status = write_output(j)) || (status = write_bodies(j)))
         return status;
     return MSYN_EXIT_OK;
 }

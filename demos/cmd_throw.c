@@ -6,6 +6,7 @@
 #include "json_file.h"
 #include "plot.h"
 #include "skel_throw.h"
+#include "throw_bodies.h"
 #include "throw_frames.h"
 #include "throw_input.h"
 #include "twin_throw.h"
@@ -25,7 +26,7 @@ static void help(FILE *fp)
             "usage: msyn throw [--from-twin | --synergies W.csv --coeffs C.csv --params P.json\n"
             "                  [--recorded T.csv] [--kinematics K.csv]] [--target-distance D[,D...]]\n"
             "                  [--release-time S] [--restitution E] [--friction MU]\n"
-            "                  [--report FILE.json] [--frames] --out DIR\n\n"
+            "                  [--report FILE.json] [--frames] [--glb FILE.glb] --out DIR\n\n"
             "A recorded throw on the skeleton with a size-5 football (0.43 kg, r 0.11 m) in the\n"
             "right hand, released at peak hand speed along the throw direction; free flight,\n"
             "ground and target contacts through ODE. The other DOF follow the recorded motion.\n"
@@ -53,8 +54,10 @@ static void help(FILE *fp)
             "  --frames             pictures (cairo, side view) of the first target's throw (or the\n"
             "                       recorded one): DIR/frames/frame_NNN.png every 20 ms, DIR/strip.png,\n"
             "                       DIR/throw.gif (the frames animated, looping)\n"
+            "  --glb FILE.glb       also the first throw as glTF 2.0 (as `msyn export DIR --glb`)\n"
             "Writes DIR/report.json, DIR/C_recorded.csv, and per target DIR/C_adapted_<D>m.csv,\n"
-            "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
+            "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)); DIR/bodies.json +\n"
+            "bodies.csv: every body of the first throw (or the recorded one) per 10 ms sample.\n");
 }
 
 // A throw's report; hit: within hit_radius of the target centre.
@@ -207,7 +210,7 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
 typedef struct throw_run {
     double D[MAX_TARGETS], release, restitution, friction;
     int nt, frames, from_twin, given;
-    const char *out, *report;
+    const char *out, *report, *glb;
     msyn_throw_input source;
     msyn_skel_throw_options opt;  // the fits' (the defaults)
     msyn_skel_throw s;
@@ -248,7 +251,7 @@ static int parse_options(throw_run *r, int argc, char **argv)
         {"frames", no_argument, 0, 'F'},            {"synergies", required_argument, 0, 'W'},
         {"coeffs", required_argument, 0, 'C'},       {"params", required_argument, 0, 'P'},
         {"recorded", required_argument, 0, 'Q'},     {"kinematics", required_argument, 0, 'K'},
-        {0, 0, 0, 0}};
+        {"glb", required_argument, 0, 'G'},          {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
         int bad = 0;
@@ -266,6 +269,7 @@ static int parse_options(throw_run *r, int argc, char **argv)
         case 'f': bad = msyn_cli_double("throw", "friction", optarg, &r->friction); break;
         case 'R': r->report = optarg; break;
         case 'o': r->out = optarg; break;
+        case 'G': r->glb = optarg; break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
         default: help(stderr); return MSYN_EXIT_BAD_INPUT;
         }
@@ -494,6 +498,10 @@ static int throw_main(throw_run *r, int argc, char **argv)
         rc = write_files(r, err, sizeof err);
     if (!rc && r->frames)
         rc = write_frames(r, err, sizeof err);
+    if (!rc) // the first target's throw (or the recorded one) once more, every body recorded
+        rc = throw_bodies_write(&r->s, r->nt ? &r->res[0].change : NULL,
+                                r->nt ? r->res[0].report.release_time_s : r->release,
+                                r->nt ? r->D[0] : 0.0, r->out, r->glb, err, sizeof err);
     if (rc) {
         fprintf(stderr, "msyn throw: %s\n", err);
         return MSYN_EXIT_INTERNAL;

@@ -6,6 +6,7 @@
 #include "csv_table.h"
 #include "json_file.h"
 #include "kinematics_input.h"
+#include "skeleton_bodies.h"
 #include "plot.h"
 #include "flexion_csv.h"
 #include "skeleton_table.h"
@@ -382,6 +383,51 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
     return rc;
 }
 
+// bodies.json/.csv (and --glb): the skeleton posed by the kinematics with the adapted
+// flexion angles, the recorded ones on a translucent copy beside it; curves: the
+// flexion angles (deg) and per arm DOF the largest muscle drive W c of its muscles.
+static int write_bodies(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
+{
+    static const char *const curves[9] = {"shoulder_deg", "elbow_deg", "wrist_deg",
+                                          "shoulder_recorded_deg", "elbow_recorded_deg",
+                                          "wrist_recorded_deg", "drive_shoulder", "drive_elbow",
+                                          "drive_wrist"};
+    static const int act[3] = {6, 7, 8};
+    char path[4200], err[512];
+    const double *q_sim = res->stage[res->n_stages - 1].q;
+    int N = in->ci.n_synergies;
+    run_bodies rb;
+    int rc = skeleton_bodies_init(&rb, in->sk, 1, NULL, 0, curves, 9, act);
+    for (int k = 0; !rc && k < in->n_target; k++) {
+        double cv[9] = {0};
+        for (int j = 0; j < 3; j++)
+            cv[j] = q_sim[3 * k + j] * 180 / M_PI, cv[3 + j] = in->q[3 * k + j] * 180 / M_PI;
+        for (int m = 0; m < MUSCLES; m++) {
+            double a = 0;
+            for (int j = 0; j < N; j++)
+                a += in->ci.W[m * N + j] * res->C_adapted[(size_t)k * (size_t)N + (size_t)j];
+            int d = msyn_arm_muscle_dof[m];
+            cv[6 + d] = a > cv[6 + d] ? (a < 1 ? a : 1) : cv[6 + d];
+        }
+        rc = skeleton_bodies_add_posed(&rb, in->sk, in->kin.n ? &in->kin.q : NULL, in->t[k], in->flex,
+                                       q_sim + 3 * k, in->q + 3 * k, in->t[k] + in->t_offset, NULL,
+                                       NULL, cv);
+    }
+    if (rc)
+        snprintf(err, sizeof err, "bodies: out of memory");
+    if (!rc)
+        rc = run_bodies_write(&rb, job->out, err, sizeof err);
+    if (!rc && job->glb) {
+        msyn_gltf_motion m = run_bodies_motion(&rb);
+        rc = msyn_gltf_write(&m, job->glb, err, sizeof err);
+    }
+    run_bodies_free(&rb);
+    if (rc)
+        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+    (void)path;
+    return rc;
+}
+
 static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
 {
     char path[4200], err[512];
@@ -627,7 +673,8 @@ static int run_pipeline(const msyn_job *job, const inputs *in, msyn_pipeline_res
     if (rc) {
         fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
         status = rc == MSYN_EDIVERGED || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
-    } else if (write_outputs(job, in, res) || write_report(job, in, res) || figures(job, in, res)) {
+    } else if (write_outputs(job, in, res) || write_report(job, in, res) || figures(job, in, res) ||
+               write_bodies(job, in, res)) {
         status = MSYN_EXIT_INTERNAL;
     } else if (!job->quiet) {
         printf("wrote %s/ (report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv, "

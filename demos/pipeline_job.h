@@ -19,6 +19,7 @@ typedef struct msyn_job {
     const char *out;         ///< output directory
     const char *report;      ///< report path (default OUT/report.json)
     const char *truth;       ///< a twin's truth.json, reported beside the results (demo)
+    const char *glb;         ///< also the run as glTF binary here (NULL: not)
     double from, to;         ///< window of the target (s); to < 0: to the end
     int n_synergies;         ///< 0: chosen by VAF 0.90
     int hold_arm;            ///< hold the right arm's non-flexion DOF at their first value

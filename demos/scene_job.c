@@ -69,6 +69,59 @@ static void on_contact(void *ctx, dGeomID a, dGeomID b, const dContactGeom *c)
     }
 }
 
+static const char *const link_names[MSYN_BENCH_LINKS] = {"upper_arm", "forearm", "hand"};
+static const char *const record_curves[6] = {"shoulder_deg", "elbow_deg", "wrist_deg",
+                                             "activation_shoulder", "activation_elbow",
+                                             "activation_wrist"};
+
+// The bodies to record: arm links, boxes, bob; their ODE bodies into body[].
+static int record_init(run_bodies *rb, const observer *o, const msyn_bench_arm *arm, dBodyID *body,
+                       char *err, size_t n)
+{
+    const msyn_scene *sc = o->sc;
+    msyn_gltf_body b[MSYN_BENCH_LINKS + MSYN_SCENE_MAX_BOXES + 1];
+    int nb = 0, rc = 0;
+    for (int i = 0; i < MSYN_BENCH_LINKS && !rc; i++, nb++) {
+        rc = msyn_gltf_body_from_geom(o->arm[i], link_names[i], b + nb, err, n);
+        b[nb].activation_curve = 3 + i;
+        body[nb] = arm->body[i];
+        snprintf(b[nb].name, sizeof b[nb].name, "r_%s", link_names[i]);
+        run_bodies_paint(b + nb);
+    }
+    for (int i = 0; i < sc->n_boxes && !rc; i++, nb++) {
+        char name[32];
+        snprintf(name, sizeof name, "box_%d", i + 1);
+        rc = msyn_gltf_body_from_geom(sc->box_geom[i], name, b + nb, err, n);
+        b[nb].group = MSYN_GLTF_PROP;
+        run_bodies_paint(b + nb);
+        body[nb] = sc->box[i];
+    }
+    if (!rc) {
+        rc = msyn_gltf_body_from_geom(sc->bob_geom, "pendulum_bob", b + nb, err, n);
+        b[nb].group = MSYN_GLTF_PROP;
+        run_bodies_paint(b + nb);
+        b[nb].color[0] = 0.6, b[nb].color[1] = 0.6, b[nb].color[2] = 0.65;
+        body[nb++] = sc->bob;
+    }
+    if (!rc && run_bodies_init(rb, b, nb, record_curves, 6, 3))
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    return rc;
+}
+
+static int record_row(run_bodies *rb, const dBodyID *body, const double *log_row)
+{
+    double pos[3 * (MSYN_BENCH_LINKS + MSYN_SCENE_MAX_BOXES + 1)];
+    double quat[4 * (MSYN_BENCH_LINKS + MSYN_SCENE_MAX_BOXES + 1)], cv[6] = {0};
+    msyn_gltf_sample_bodies(body, rb->n_bodies, pos, quat);
+    for (int j = 0; j < 3; j++)
+        cv[j] = log_row[1 + j];
+    for (int m = 0; m < MSYN_ARM_MUSCLES; m++) {
+        int d = msyn_arm_muscle_dof[m];
+        cv[3 + d] = fmax(cv[3 + d], log_row[4 + 3 * m]);
+    }
+    return run_bodies_add(rb, log_row[0], pos, quat, cv);
+}
+
 int msyn_scene_job_run(const msyn_scene_job_def *def, msyn_scene_job_result *res, char *err,
                        size_t n)
 {
@@ -117,6 +170,9 @@ int msyn_scene_job_run(const msyn_scene_job_def *def, msyn_scene_job_result *res
         ct.on_contact = on_contact;
         ct.ctx = &ob;
     }
+    dBodyID rec_body[MSYN_BENCH_LINKS + MSYN_SCENE_MAX_BOXES + 1];
+    if (!rc && def->record)
+        rc = record_init(def->record, &ob, &arm, rec_body, err, n);
     res->all_finite = 1;
     res->min_activation = INFINITY;
     res->max_activation = -INFINITY;
@@ -167,6 +223,8 @@ int msyn_scene_job_run(const msyn_scene_job_def *def, msyn_scene_job_result *res
             r[c++] = (double)res->arm_pendulum_contacts;
             r[c++] = e;
             r[c++] = work;
+            if (def->record && record_row(def->record, rec_body, r))
+                rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
         }
         // the muscles' work over this step: net torque on each hinge times its rate
         for (int j = 0; j < st->n_joints; j++)

@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "arm_muscles.h"
+#include "run_bodies.h"
 #include "scene.h"
 
 /// Log columns: time_s, 3 angles (deg), per muscle activation/force_N/length_m,
@@ -24,6 +25,10 @@ typedef struct msyn_scene_job_def {
     double rest[MSYN_ARM_MUSCLES];       ///< between pushes
     double friction;
     msyn_scene_def scene;
+    /// If not NULL: every body (arm links, boxes, bob) at each log row, with the
+    /// angles and each DOF's largest activation as curves (an empty run_bodies
+    /// is set up by the run; free it with run_bodies_free).
+    run_bodies *record;
 } msyn_scene_job_def;
 
 /// The run's log and summary.

@@ -42,6 +42,7 @@ MSYN_END_DECLS
 #include "ball.h"
 #include "calibrate.h"
 #include "contact.h"
+#include "gltf_export.h"
 #include "kinematic_drive.h"
 #include "muscle_layer.h"
 #include "ode_world.h"
