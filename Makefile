@@ -146,13 +146,30 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@echo "  LD      $@"
 	@$(CC) $(LDFLAGS) -o $@ $< $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
-test: $(TESTS) $(BUILD)/msyn $(INSTALLED)
-	@MSYN=$(BUILD)/msyn STAGE_BIN=$(STAGE)$(PREFIX)/bin sh tests/run.sh $(TESTS) $(INSTALLED) \
-	  tests/installed/cli_elsewhere.sh
+# The glTF export and 3-D viewer test (tests/browser/view.sh) needs Node, npm and
+# Debian's chromium; it runs in the plain build only (not under the sanitizers).
+BROWSER_TEST := $(if $(SANFLAGS),,tests/browser/view.sh)
+NODE_DIR := $(abspath $(BUILD))/node
+
+test: $(TESTS) $(BUILD)/msyn $(INSTALLED) $(if $(BROWSER_TEST),$(NODE_DIR)/installed)
+	@MSYN=$(BUILD)/msyn STAGE_BIN=$(STAGE)$(PREFIX)/bin NODE_DIR=$(NODE_DIR) \
+	  VIEW_OUT=$(abspath $(BUILD))/view_test sh tests/run.sh $(TESTS) $(INSTALLED) \
+	  tests/installed/cli_elsewhere.sh $(BROWSER_TEST)
+
+# gltf-validator and puppeteer-core as the committed lock file pins them.
+$(NODE_DIR)/installed: tests/browser/package.json tests/browser/package-lock.json
+	@$(call need_pkgs,chromium)
+	@command -v npm >/dev/null 2>&1 || { $(call need_pkgs,nodejs npm); }
+	@mkdir -p $(NODE_DIR)
+	@cp tests/browser/package.json tests/browser/package-lock.json $(NODE_DIR)/
+	@echo "  NPM     $(NODE_DIR) (gltf-validator, puppeteer-core)"
+	@npm ci --prefix $(NODE_DIR) --no-audit --no-fund --loglevel=error >/dev/null
+	@touch $@
 
 # --- demo, bench, data ----------------------------------------------------
 demo: $(BUILD)/msyn
 	$(BUILD)/msyn demo --out out/demo
+	$(BUILD)/msyn view out/demo --out out/demo/view.html
 
 $(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@mkdir -p $(dir $@)

@@ -18,6 +18,8 @@ static const struct {
     {"scene", msyn_cmd_scene, "muscle-driven arm striking a box stack and a pendulum, stability log"},
     {"throw", msyn_cmd_throw, "ball throw to a target distance by adapting C(t) and the release time"},
     {"twin", msyn_cmd_twin, "generate a recorded-twin data set with known truth"},
+    {"export", msyn_cmd_export, "a run folder's bodies as glTF 2.0 (.glb), animated"},
+    {"view", msyn_cmd_view, "a run folder in one self-contained 3-D HTML viewer page"},
 };
 
 static void usage(FILE *fp)

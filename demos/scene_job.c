@@ -94,6 +94,7 @@ static int record_init(run_bodies *rb, const observer *o, const msyn_bench_arm *
         rc = msyn_gltf_body_from_geom(sc->box_geom[i], name, b + nb, err, n);
         b[nb].group = MSYN_GLTF_PROP;
         run_bodies_paint(b + nb);
+        b[nb].color[2] = i % 2 ? 0.3 : 0.55; // alternate shades: the stack's boxes apart
         body[nb] = sc->box[i];
     }
     if (!rc) {
