@@ -82,6 +82,21 @@ static void legend(const msyn_panel *p)
              text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, NULL, NULL, NULL, NULL);
 }
 
+// The panel's plot area inside its subpage with margins in character heights,
+// so the vertical tick labels and the axis labels fit at any size: 7 on the
+// left (tick labels written horizontally, then the label), 4.5 below, 3 above
+// (the title), 2.5 on the right (the last x tick label's right half).
+static void margins_viewport(void)
+{
+    PLFLT def, ht, x0, x1, y0, y1;
+    plgchr(&def, &ht);
+    plgspa(&x0, &x1, &y0, &y1);
+    double w = x1 - x0, h = y1 - y0;
+    double l = fmin(fmax(7.0 * ht / w, 0.06), 0.3), r = fmin(fmax(2.5 * ht / w, 0.02), 0.1);
+    double b = fmin(fmax(4.5 * ht / h, 0.08), 0.3), t = fmin(fmax(3.0 * ht / h, 0.06), 0.2);
+    plvpor(l, 1 - r, b, 1 - t);
+}
+
 int msyn_plot_lines(const char *path, int width, int height, const msyn_panel *panels,
                     int n_panels, int cols, char *err, size_t n)
 {
@@ -94,7 +109,7 @@ int msyn_plot_lines(const char *path, int width, int height, const msyn_panel *p
         double x0, x1, y0, y1;
         range(p, &x0, &x1, &y0, &y1);
         pladv(0);
-        plvpor(0.12, 0.95, 0.14, 0.88);
+        margins_viewport();
         plwind(x0, x1, y0, y1);
         plcol0(INK);
         plwidth(1.0);

@@ -71,85 +71,10 @@ int run_bodies_add(run_bodies *rb, double t, const double *pos, const double *qu
     return 0;
 }
 
-static json_object *vec(const double *v, int n)
-{
-    json_object *a = json_object_new_array();
-    for (int i = 0; i < n; i++)
-        json_object_array_add(a, json_object_new_double(v[i]));
-    return a;
-}
-
-static const char *const pose_cols[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
-
 int run_bodies_write(const run_bodies *rb, const char *dir, char *err, size_t err_len)
 {
-    char path[4200];
-    json_object *root = json_object_new_object(), *bodies = json_object_new_array(),
-                *curves = json_object_new_array();
-    json_object_object_add(root, "format", json_object_new_string("msyn bodies 1"));
-    json_object_object_add(root, "poses", json_object_new_string("bodies.csv"));
-    json_object_object_add(root, "y_up", json_object_new_boolean(rb->y_up));
-    json_object_object_add(root, "ball",
-                           rb->ball >= 0 ? json_object_new_string(rb->body[rb->ball].name) : NULL);
-    for (int b = 0; b < rb->n_bodies; b++) {
-        const msyn_gltf_body *s = rb->body + b;
-        json_object *o = json_object_new_object();
-        json_object_object_add(o, "name", json_object_new_string(s->name));
-        json_object_object_add(o, "shape", json_object_new_string(shape_names[s->shape]));
-        json_object_object_add(o, "size", vec(s->size, 3));
-        json_object_object_add(o, "offset", vec(s->offset, 3));
-        json_object_object_add(o, "offset_quat", vec(s->offset_quat, 4));
-        json_object_object_add(o, "color", vec(s->color, 4));
-        json_object_object_add(o, "group", json_object_new_string(group_names[s->group]));
-        json_object_object_add(o, "activation",
-                               s->activation_curve >= 0
-                                   ? json_object_new_string(rb->curve_name[s->activation_curve])
-                                   : NULL);
-        json_object_array_add(bodies, o);
-    }
-    for (int c = 0; c < rb->n_curves; c++)
-        json_object_array_add(curves, json_object_new_string(rb->curve_name[c]));
-    json_object_object_add(root, "bodies", bodies);
-    json_object_object_add(root, "curves", curves);
-    json_object_object_add(root, "n_flexion", json_object_new_int(rb->n_flexion));
-    int rc = msyn_json_write_file(msyn_cli_path(path, sizeof path, dir, "bodies.json"), root, err, err_len);
-    json_object_put(root);
-    if (rc)
-        return rc;
-    int cols = 1 + 7 * rb->n_bodies + rb->n_curves;
-    char (*names)[MSYN_GLTF_NAME + 4] = malloc(sizeof *names * (size_t)cols);
-    const char **cn = malloc(sizeof *cn * (size_t)cols);
-    msyn_table t = {0};
-    rc = names && cn ? 0 : MSYN_ENOMEM;
-    for (int c = 0; !rc && c < cols; c++) {
-        if (c == 0)
-            snprintf(names[c], sizeof names[c], "time_s");
-        else if (c <= 7 * rb->n_bodies)
-            snprintf(names[c], sizeof names[c], "%.60s_%s", rb->body[(c - 1) / 7].name, pose_cols[(c - 1) % 7]);
-        else
-            snprintf(names[c], sizeof names[c], "%s", rb->curve_name[c - 1 - 7 * rb->n_bodies]);
-        cn[c] = names[c];
-    }
-    if (!rc)
-        rc = msyn_table_init(&t, rb->n_samples, cols, cn, NULL, NULL);
-    for (int k = 0; !rc && k < rb->n_samples; k++) {
-        double *row = t.data + (size_t)k * (size_t)cols;
-        size_t nb = (size_t)rb->n_bodies;
-        row[0] = rb->time[k];
-        for (size_t b = 0; b < nb; b++) {
-            memcpy(row + 1 + 7 * b, rb->pos + 3 * (nb * (size_t)k + b), sizeof(double) * 3);
-            memcpy(row + 4 + 7 * b, rb->quat + 4 * (nb * (size_t)k + b), sizeof(double) * 4);
-        }
-        memcpy(row + 1 + 7 * nb, rb->curve + (size_t)rb->n_curves * (size_t)k,
-               sizeof(double) * (size_t)rb->n_curves);
-    }
-    if (!rc)
-        rc = msyn_table_write(msyn_cli_path(path, sizeof path, dir, "bodies.csv"), &t, 7, err, err_len);
-    else
-        msyn_fail(err, err_len, rc, "%s: out of memory", dir);
-    msyn_table_free(&t);
-    free(names), free(cn);
-    return rc;
+    msyn_gltf_motion m = run_bodies_motion(rb);
+    return msyn_gltf_write_run(&m, dir, err, err_len);
 }
 
 static int pick(const char *const *names, int n, const char *s)
@@ -242,7 +167,7 @@ static int read_poses(run_bodies *rb, const char *path, char *err, size_t n)
                        "%s: %d columns, but bodies.json lists %d bodies and %d curves (1 + 7 x %d + %d = %d)",
                        path, t.n_cols, rb->n_bodies, rb->n_curves, rb->n_bodies, rb->n_curves, want);
     if (!rc)
-        rc = msyn_table_check_time(&t, path, 2, err, n);
+        rc = msyn_table_check_time(&t, path, 1, err, n);
     for (int b = 0; !rc && b < rb->n_bodies; b++) {
         char expect[MSYN_GLTF_NAME + 8];
         snprintf(expect, sizeof expect, "%.60s_x", rb->body[b].name);

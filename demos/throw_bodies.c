@@ -86,7 +86,7 @@ int throw_bodies_write(msyn_skel_throw *s, const msyn_skel_throw_change *change,
         s->on_sample = NULL, s->sample_ctx = NULL;
         if (rc)
             rc = msyn_fail(err, n, rc, "the throw for bodies.csv failed");
-        else if (tb->failed || tb->rb.n_samples < 2)
+        else if (tb->failed || tb->rb.n_samples < 1)
             rc = msyn_fail(err, n, MSYN_ENOMEM, "bodies: %d samples recorded", tb->rb.n_samples);
     }
     if (!rc)

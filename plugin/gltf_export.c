@@ -261,12 +261,12 @@ static json_object *material(const msyn_gltf_body *b)
 
 // --- checks -----------------------------------------------------------------
 
-static int check_motion(const msyn_gltf_motion *m, char *err, size_t n)
+int msyn_gltf_check(const msyn_gltf_motion *m, char *err, size_t n)
 {
     if (!m || m->n_bodies < 1 || !m->body)
         return msyn_fail(err, n, MSYN_EINVAL, "gltf: no bodies");
-    if (m->n_samples < 2 || !m->time || !m->pos || !m->quat)
-        return msyn_fail(err, n, MSYN_EINVAL, "gltf: n_samples %d (at least 2 with time, pos, quat)",
+    if (m->n_samples < 1 || !m->time || !m->pos || !m->quat)
+        return msyn_fail(err, n, MSYN_EINVAL, "gltf: n_samples %d (at least 1 with time, pos, quat)",
                          m->n_samples);
     if (m->n_curves < 0 || (m->n_curves && (!m->curve || !m->curve_name)) || m->n_flexion < 0 ||
         m->n_flexion > m->n_curves)
@@ -363,7 +363,7 @@ static int build(glb *g, const msyn_gltf_motion *m, json_object *doc)
     json_object_object_add(root, "children", root_children);
     json_object_array_add(nodes, root);
 
-    float *buf = malloc(sizeof(float) * 4 * (size_t)(ns > 1 ? ns : 1));
+    float *buf = malloc(sizeof(float) * 4 * (size_t)ns);
     if (!buf)
         return MSYN_ENOMEM;
     for (int k = 0; k < ns; k++)
@@ -461,7 +461,7 @@ static void put_u32(unsigned char *p, uint32_t v)
 int msyn_gltf_encode(const msyn_gltf_motion *m, unsigned char **out, size_t *len, char *err,
                      size_t err_len)
 {
-    int rc = check_motion(m, err, err_len);
+    int rc = msyn_gltf_check(m, err, err_len);
     if (rc)
         return rc;
     glb g = {.views = json_object_new_array(), .accessors = json_object_new_array()};

@@ -82,12 +82,21 @@ int msyn_gltf_body_from_geom(dGeomID g, const char *name, msyn_gltf_body *out, c
 /// The world pose of n bodies now (pos n x 3, quat n x 4 w,x,y,z): one sample.
 void msyn_gltf_sample_bodies(const dBodyID *bodies, int n, double *pos, double *quat);
 
+/// 0 if m can be exported, else MSYN_EINVAL with the field named.
+int msyn_gltf_check(const msyn_gltf_motion *m, char *err, size_t err_len);
 /// The .glb bytes into *out (malloc'd, caller frees) and *len; 0, MSYN_EINVAL
 /// (a bad motion, message names the field) or MSYN_ENOMEM.
 int msyn_gltf_encode(const msyn_gltf_motion *m, unsigned char **out, size_t *len, char *err,
                      size_t err_len);
 /// Encode and write to path (through a temporary file); 0 or an MSYN_E* code.
 int msyn_gltf_write(const msyn_gltf_motion *m, const char *path, char *err, size_t err_len);
+
+/// The motion as a run folder's DIR/bodies.json (format "msyn bodies 1": per body
+/// name, shape, size, offset, offset_quat, color, group, activation; the curve
+/// names, n_flexion, ball, y_up) and DIR/bodies.csv (time_s, per body NAME_x, _y,
+/// _z, _qw, _qx, _qy, _qz, then the curves; 7 significant digits), which
+/// `msyn export DIR --glb` and `msyn view DIR` read. 0 or an MSYN_E* code.
+int msyn_gltf_write_run(const msyn_gltf_motion *m, const char *dir, char *err, size_t err_len);
 
 MSYN_END_DECLS
 

@@ -4,7 +4,9 @@
 // with dWorldQuickStep (ODE's default 20 iterations) and collided by the
 // game's own near callback, which hands the library its pairs first. Prints
 // each character's landing point and worst joint-stop violation; writes a top
-// view of the four ball paths and the boxes (game.png). Exit status 0 when
+// view of the four ball paths and the boxes (game.png), and every body every
+// 10 ms as glTF 2.0 (game.glb) and as a run folder (bodies.json + bodies.csv:
+// `msyn view OUT_DIR`), through the library's exporter. Exit status 0 when
 // every ball landed and no joint passed its stop by more than 1 degree.
 //   cc -std=c11 game.c $(pkg-config --cflags --libs msyn cairo)
 //   ./a.out [OUT_DIR]     (default out/game)
@@ -18,6 +20,8 @@
 #include <sys/stat.h>
 
 enum { CHARACTERS = 4, BOXES = 5, FRAMES = 1750, PATH_MAX_POINTS = 2000 };
+enum { SEGMENTS = 21, BODIES = CHARACTERS * (SEGMENTS + 1) + BOXES, EVERY = 5,
+       SAMPLES = FRAMES / EVERY };
 static const double dt = 0.002; // divides the throw's 10 ms control period
 
 typedef struct game {
@@ -30,7 +34,59 @@ typedef struct game {
     msyn_character *who[CHARACTERS];
     double path[CHARACTERS][PATH_MAX_POINTS][2]; // ball (x, z) after release
     int n_path[CHARACTERS];
+    // every body every EVERY frames, for the glTF export
+    msyn_gltf_body body[BODIES];
+    dBodyID body_id[BODIES];
+    int n_bodies, n_samples;
+    double time[SAMPLES], pos[SAMPLES][BODIES][3], quat[SAMPLES][BODIES][4];
 } game;
+
+// The bodies the export shows: each character's segments and ball, the boxes.
+static int list_bodies(game *g, char *err, size_t n)
+{
+    static const double tint[CHARACTERS][3] = {{0.85, 0.4, 0.2}, {0.2, 0.5, 0.85},
+                                               {0.3, 0.7, 0.3}, {0.6, 0.35, 0.75}};
+    g->n_bodies = 0;
+    for (int c = 0; c < CHARACTERS; c++) {
+        const msyn_skeleton *sk = g->who[c]->skeleton;
+        if (sk->n_bodies != SEGMENTS)
+            return snprintf(err, n, "character %d: %d segments", c + 1, sk->n_bodies), -1;
+        for (int b = 0; b <= SEGMENTS; b++) {
+            msyn_gltf_body *o = g->body + g->n_bodies;
+            char name[64];
+            snprintf(name, sizeof name, "c%d_%s", c + 1, b < SEGMENTS ? sk->spec[b].name : "ball");
+            *o = b < SEGMENTS ? msyn_gltf_body_from_spec(sk->spec + b)
+                              : msyn_gltf_default_body(name, MSYN_GLTF_SPHERE,
+                                                       g->who[c]->ball.def.radius, 0, 0);
+            snprintf(o->name, sizeof o->name, "%s", name);
+            for (int k = 0; k < 3; k++)
+                o->color[k] = b < SEGMENTS ? tint[c][k] : 0.95;
+            o->group = b < SEGMENTS ? MSYN_GLTF_SIMULATED : MSYN_GLTF_PROP;
+            g->body_id[g->n_bodies++] = b < SEGMENTS ? sk->body[b] : g->who[c]->ball.body;
+        }
+    }
+    for (int i = 0; i < BOXES; i++) {
+        char name[16];
+        snprintf(name, sizeof name, "box_%d", i + 1);
+        if (msyn_gltf_body_from_geom(g->box_geom[i], name, g->body + g->n_bodies, err, n))
+            return -1;
+        g->body[g->n_bodies].color[0] = 0.6, g->body[g->n_bodies].color[1] = 0.45;
+        g->body[g->n_bodies].color[2] = 0.3, g->body[g->n_bodies].group = MSYN_GLTF_PROP;
+        g->body_id[g->n_bodies++] = g->box[i];
+    }
+    return 0;
+}
+
+// OUT/game.glb and OUT/bodies.json + bodies.csv (y up, as this world is).
+static int export_bodies(const game *g, const char *out, char *err, size_t n)
+{
+    char path[4096];
+    msyn_gltf_motion m = {.n_bodies = g->n_bodies, .n_samples = g->n_samples, .body = g->body,
+                          .time = g->time, .pos = &g->pos[0][0][0], .quat = &g->quat[0][0][0],
+                          .ball = -1, .y_up = 1};
+    snprintf(path, sizeof path, "%s/game.glb", out);
+    return msyn_gltf_write(&m, path, err, n) || msyn_gltf_write_run(&m, out, err, n) ? -1 : 0;
+}
 
 // The game's contacts: the library's pairs first, then box-box and box-ground.
 static void near(void *data, dGeomID a, dGeomID b)
@@ -196,12 +252,19 @@ int main(int argc, char **argv)
     }
     add_boxes(&g, (const double(*)[3])box);
     msyn_skel_throw_free(&offline);
+    if (list_bodies(&g, err, sizeof err))
+        return fprintf(stderr, "game: %s\n", err), 1;
 
     double worst[CHARACTERS] = {0};
     for (int f = 0; f < FRAMES; f++) {
         for (int c = 0; c < CHARACTERS; c++)
             if (msyn_character_before_step(g.who[c], dt, err, sizeof err))
                 return fprintf(stderr, "game: character %d: %s\n", c + 1, err), 1;
+        if (f % EVERY == 0 && g.n_samples < SAMPLES) { // the pose before this step, at f dt
+            g.time[g.n_samples] = f * dt;
+            msyn_gltf_sample_bodies(g.body_id, g.n_bodies, g.pos[g.n_samples][0], g.quat[g.n_samples][0]);
+            g.n_samples++;
+        }
         dSpaceCollide(g.space, &g, near);
         dWorldQuickStep(g.world, dt);
         dJointGroupEmpty(g.contacts);
@@ -239,8 +302,10 @@ int main(int argc, char **argv)
         }
     if (draw(&g, png))
         return fprintf(stderr, "game: cannot write %s\n", png), 1;
-    printf("game: %d of %d balls landed; worst joint-stop violation %.3f deg; wrote %s\n", landed,
-           CHARACTERS, worst_all * 180 / M_PI, png);
+    if (export_bodies(&g, out, err, sizeof err))
+        return fprintf(stderr, "game: %s\n", err), 1;
+    printf("game: %d of %d balls landed; worst joint-stop violation %.3f deg; wrote %s, "
+           "game.glb, bodies.json, bodies.csv\n", landed, CHARACTERS, worst_all * 180 / M_PI, png);
     for (int c = 0; c < CHARACTERS; c++)
         msyn_character_destroy(g.who[c]);
     msyn_character_motion_free(&motion);

@@ -82,7 +82,9 @@ async function main() {
     if (!(t1 > 0.1)) fail(`the time did not advance after play (t = ${t1})`);
     if (s1.moved < 0.002) fail('no pixels moved after play');
     const readout = await page.$eval('#readout', (e) => e.textContent);
-    if (!/t = .*shoulder.*elbow.*wrist/s.test(readout)) fail(`readout without time and angles: ${readout}`);
+    const nFlex = await page.evaluate(() => window.msynViewer.n_flexion);
+    if (!/^t = \d/.test(readout) || (nFlex && !/shoulder.*elbow.*wrist/s.test(readout)))
+      fail(`readout without the time and the flexion angles: ${readout}`);
     // The three screenshots (whole page: canvas, readout and controls).
     const times = instants.split(',').map(Number);
     for (let k = 0; k < times.length; k++) {
