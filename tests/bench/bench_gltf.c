@@ -8,6 +8,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -40,6 +41,7 @@ void bench_gltf(void)
     static msyn_skel_throw_result r;
     char err[512];
     job j;
+    memset(&tb, 0, sizeof tb);
     snprintf(j.dir, sizeof j.dir, "/tmp/msyn_bench_gltf_XXXXXX");
     if (msyn_skel_throw_init_twin(&s, err, sizeof err) || !mkdtemp(j.dir)) {
         fprintf(stderr, "bench_gltf: %s\n", err);
