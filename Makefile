@@ -2,7 +2,7 @@
 #   make              library (static + shared) and the msyn CLI into build/
 #   make test         build and run every test (cmocka), and two programs built
 #                     against a staged install (C11 and C++17)
-#   make demo         the main job on the bundled data, output under out/
+#   make demo         the main job on the bundled data, output under out/ (and its 3-D view.html)
 #   make bench        benchmarks, figures in build/bench.json
 #   make install PREFIX=/usr/local
 #   make SANITIZE=1 test   the same tests under ASan + UBSan (objects in build/san/)

@@ -246,7 +246,9 @@ void run_bodies_paint(msyn_gltf_body *b)
     static const double sim_r[4] = {0.85, 0.42, 0.22, 1}, sim_l[4] = {0.35, 0.5, 0.75, 1},
                         sim_c[4] = {0.72, 0.72, 0.7, 1}, rec[4] = {0.3, 0.85, 0.45, 0.35},
                         prop[4] = {0.8, 0.75, 0.3, 1};
+    static const double driven[4] = {0.88, 0.86, 0.8, 1}; // reddens with activation (viewer)
     const double *c = b->group == MSYN_GLTF_RECORDED ? rec
+                      : b->activation_curve >= 0     ? driven
                       : b->group == MSYN_GLTF_PROP   ? prop
                       : !strncmp(b->name, "r_", 2)   ? sim_r
                       : !strncmp(b->name, "l_", 2)   ? sim_l

@@ -36,7 +36,7 @@ int run_bodies_read(run_bodies *rb, const char *dir, char *err, size_t err_len);
 msyn_gltf_motion run_bodies_motion(const run_bodies *rb);
 void run_bodies_free(run_bodies *rb);
 
-/// Colours by group and side (name ending in _r / _l / containing "right"): the CLI's palette.
+/// Colours by group, activation curve (light: the viewer reddens it) and side (names r_..., l_...).
 void run_bodies_paint(msyn_gltf_body *b);
 
 #endif
