@@ -393,7 +393,7 @@ static int write_bodies(const msyn_job *job, const inputs *in, const msyn_pipeli
                                           "wrist_recorded_deg", "drive_shoulder", "drive_elbow",
                                           "drive_wrist"};
     static const int act[3] = {6, 7, 8};
-    char path[4200], err[512];
+    char err[512];
     const double *q_sim = res->stage[res->n_stages - 1].q;
     int N = in->ci.n_synergies;
     run_bodies rb;
@@ -424,7 +424,6 @@ static int write_bodies(const msyn_job *job, const inputs *in, const msyn_pipeli
     run_bodies_free(&rb);
     if (rc)
         fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
-    (void)path;
     return rc;
 }
 
