@@ -1,6 +1,7 @@
 #include "character.h"
 #include "arm_muscles.h"
 #include "kinematic_drive.h"
+#include "ode_world.h"
 #include "rotation.h"
 #include "skeleton_table.h"
 
@@ -335,4 +336,136 @@ void msyn_character_def_set_motion(msyn_character_def *d, const msyn_character_m
     d->W = m->W, d->n_synergies = MSYN_TWIN_SYNERGIES, d->C = m->C;
     d->target_time = m->time, d->target = m->twin->target_clean, d->n_target = m->twin->n_target;
     d->kinematics = &m->kinematics, d->kinematics_rate = NULL;
+}
+
+msyn_thrower_place msyn_character_place(const msyn_character_def *d)
+{
+    msyn_thrower_place p;
+    memcpy(p.position, d->position, sizeof p.position);
+    memcpy(p.up, d->up, sizeof p.up);
+    return p;
+}
+
+int msyn_character_def_set_plan(msyn_character_def *d, const msyn_throw_atlas *a,
+                                const msyn_planned_throw *p, double *C, char *err, size_t n)
+{
+    if (d->n_target != a->n_target || d->n_synergies != a->n_syn)
+        return msyn_fail(err, n, MSYN_EINVAL, "character: the motion has %d samples x %d "
+                         "synergies, the atlas %d x %d", d->n_target, d->n_synergies,
+                         a->n_target, a->n_syn);
+    msyn_throw_plan_coeffs(a, p, C);
+    d->C = C;
+    d->heading = p->heading;
+    d->ball.release_time = p->shape.release;
+    return 0;
+}
+
+// The execution's world: ground through the spawn point, the platform, contacts.
+typedef struct exec_world {
+    dWorldID world;
+    dThreadingImplementationID threading;
+    dSpaceID space;
+} exec_world;
+
+static void exec_free(exec_world *w)
+{
+    if (w->space)
+        dSpaceDestroy(w->space); // its geoms too (a character's own are gone with it)
+    msyn_world_destroy(w->world, w->threading);
+}
+
+static int exec_world_make(exec_world *w, const msyn_character_def *def, const double *target,
+                           char *err, size_t n)
+{
+    memset(w, 0, sizeof *w);
+    const double *u = def->up;
+    w->world = msyn_world_create(&w->threading);
+    if (!w->world)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    dWorldSetGravity(w->world, -9.81 * u[0], -9.81 * u[1], -9.81 * u[2]);
+    w->space = dHashSpaceCreate(0);
+    double up_p = u[0] * def->position[0] + u[1] * def->position[1] + u[2] * def->position[2];
+    dCreatePlane(w->space, u[0], u[1], u[2], up_p);
+    double h = u[0] * target[0] + u[1] * target[1] + u[2] * target[2] - up_p;
+    if (h > 1e-9) { // the platform: 3 m square, from the ground to h
+        double size[3] = {3.0, 3.0, 3.0}, c[3];
+        for (int k = 0; k < 3; k++) {
+            if (fabs(u[k]) > 0.5)
+                size[k] = h;
+            c[k] = target[k] - 0.5 * h * u[k];
+        }
+        dGeomID box = dCreateBox(w->space, size[0], size[1], size[2]);
+        dGeomSetPosition(box, c[0], c[1], c[2]);
+    }
+    return 0;
+}
+
+// Whether the ball, at p with velocity v after a step, crosses height h above
+// the ground (along up u; the ground at u.x = ground) with its underside on its
+// way down within the coming step (ODE's step: the parabola of a ball rising at
+// v.u - g dt / 2): 1 with the crossing point L, else 0.
+static int crossing(const double *u, double ground, double h, double radius, double g, double dt,
+                    const dReal *p, const dReal *v, double L[3])
+{
+    double z = p[0] * u[0] + p[1] * u[1] + p[2] * u[2] - ground - radius - h;
+    double vz = v[0] * u[0] + v[1] * u[1] + v[2] * u[2] - 0.5 * g * dt;
+    double disc = vz * vz + 2 * g * z;
+    if (z < 0 || disc < 0)
+        return 0;
+    double tau = (vz + sqrt(disc)) / g; // the later root of z + vz t - g t^2 / 2
+    if (!(tau <= dt))
+        return 0;
+    for (int k = 0; k < 3; k++) {
+        double vh = v[k] - (v[0] * u[0] + v[1] * u[1] + v[2] * u[2]) * u[k];
+        double ph = p[k] - (p[0] * u[0] + p[1] * u[1] + p[2] * u[2]) * u[k];
+        L[k] = ph + vh * tau + (ground + h) * u[k];
+    }
+    return 1;
+}
+
+int msyn_character_throw_plan(const msyn_character_def *def, const msyn_throw_atlas *a,
+                              const msyn_planned_throw *p, const double target[3],
+                              double landing[3], msyn_ball_report *report, char *err, size_t n)
+{
+    const double *u = def->up;
+    double ground = u[0] * def->position[0] + u[1] * def->position[1] + u[2] * def->position[2];
+    double h = u[0] * target[0] + u[1] * target[1] + u[2] * target[2] - ground;
+    int crossed = 0;
+    double *C = malloc(sizeof(double) * (size_t)a->n_target * (size_t)a->n_syn);
+    if (!C)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    exec_world w;
+    msyn_character_def d = *def;
+    int rc = exec_world_make(&w, def, target, err, n);
+    if (!rc)
+        rc = msyn_character_def_set_plan(&d, a, p, C, err, n);
+    msyn_character *c = NULL;
+    if (!rc) {
+        d.world = w.world, d.space = w.space, d.hold_ball = 1;
+        d.stepper = MSYN_STEPPER_STEP;
+        d.predictive_stops = a->predictive_stops;
+        if (!(c = msyn_character_create(&d, err, n)))
+            rc = MSYN_EINVAL;
+    }
+    for (long i = 0; !rc && i < lround(10.0 / d.dt) && !c->ball.report.landed; i++) {
+        if (!crossed && c->ball.report.release_count)
+            crossed = crossing(u, ground, h, c->ball.def.radius, 9.81, d.dt,
+                               dBodyGetPosition(c->ball.body), dBodyGetLinearVel(c->ball.body),
+                               landing);
+        rc = msyn_character_before_step(c, d.dt, err, n);
+        if (!rc) {
+            dSpaceCollide(w.space, NULL, msyn_character_near_callback);
+            dWorldStep(w.world, d.dt);
+            rc = msyn_character_after_step(c, err, n);
+        }
+    }
+    if (!rc && !crossed)
+        rc = msyn_fail(err, n, MSYN_EDIVERGED, "character: the planned throw's ball never came "
+                       "down to the target's height");
+    if (!rc && report)
+        *report = c->ball.report;
+    msyn_character_destroy(c);
+    exec_free(&w);
+    free(C);
+    return rc;
 }

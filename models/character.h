@@ -27,6 +27,7 @@
 #include "ball.h"
 #include "param_file.h"
 #include "simulation.h"
+#include "throw_atlas.h"
 #include "throw_sim.h"
 #include "twin.h"
 
@@ -100,6 +101,30 @@ int msyn_character_motion_twin(msyn_character_motion *m, const msyn_twin *tw, ch
 void msyn_character_motion_free(msyn_character_motion *m);
 /// Point d's motion fields (params, W, C, targets, kinematics) at m.
 void msyn_character_def_set_motion(msyn_character_def *d, const msyn_character_motion *m);
+
+/// Where a definition's character stands, for msyn_throw_plan: position and up.
+msyn_thrower_place msyn_character_place(const msyn_character_def *d);
+/// Make d throw a planned throw (plugin/throw_atlas.h): its heading faces the
+/// target (the whole recorded motion turned about up), its C(t) is the plan's
+/// (written into C, n_target x n_synergies of the atlas, which d->C then points
+/// at) and the ball leaves at the plan's release time. MSYN_EINVAL if the
+/// atlas's n_target or synergies are not d's motion's.
+int msyn_character_def_set_plan(msyn_character_def *d, const msyn_throw_atlas *a,
+                                const msyn_planned_throw *p, double *C, char *err, size_t err_len);
+/// Throw a planned throw with a character made from def (its motion and ball;
+/// world, space, heading, C and release set here) in a world of its own
+/// stepped with dWorldStep: a ground plane through the spawn point and, for a
+/// target above it, a 3 m square platform under the target whose top is at the
+/// target's height. Steps until the ball lands (at most 10 s). landing (world)
+/// is where the released ball's underside crossed the target's height on its
+/// way down, from its state after each step (as the plan predicts it; the
+/// ball's own landing point, *report's, is measured at the contact point,
+/// which sits inside the platform by the contact's depth). 0, or a code with a
+/// message (MSYN_EDIVERGED: it never got there).
+int msyn_character_throw_plan(const msyn_character_def *def, const msyn_throw_atlas *a,
+                              const msyn_planned_throw *p, const double target[3],
+                              double landing[3], msyn_ball_report *report, char *err,
+                              size_t err_len);
 
 /// Up +z at the origin, heading 0, 1.86 m, 72 kg, dt 2 ms, dWorldStep, predictive
 /// stops, no motion, no ball

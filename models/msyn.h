@@ -53,6 +53,7 @@ MSYN_END_DECLS
 #include "skel_throw.h"
 #include "skeleton.h"
 #include "snapshot.h"
+#include "throw_atlas.h"
 #include "throw_sim.h"
 
 // models: the default character, muscles and data

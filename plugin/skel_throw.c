@@ -57,24 +57,23 @@ static void add_path(msyn_skel_throw_result *r, const msyn_ball *b, double t)
 msyn_skel_throw_change msyn_skel_throw_recorded(void)
 {
     // the ramp is msyn_default_skel_throw_options()'s, for a caller who sets bursts on it
-    msyn_skel_throw_change c = {.bursts = 0, .burst_ramp = 0.01};
+    msyn_skel_throw_change c = {.bursts = 0, .burst_ramp = 0.01, .pace = 1.0};
     for (int j = 0; j < MSYN_ST_NMAX; j++)
         c.gain[j] = 1.0;
     return c;
 }
 
 // Recorded coefficient j at time t (s): linear between samples, held past the ends.
-static double recorded_at(const msyn_skel_throw *s, int j, double t)
+static double recorded_at(const double *C0, int nt, int N, double t0, double period, int j, double t)
 {
-    int nt = s->n_target, N = s->n_syn;
-    double period = s->target_time[1] - s->target_time[0], x = (t - s->target_time[0]) / period;
+    double x = (t - t0) / period;
     if (!(x > 0.0))
-        return s->C0[j];
+        return C0[j];
     if (x >= nt - 1)
-        return s->C0[(nt - 1) * N + j];
+        return C0[(nt - 1) * N + j];
     int k = (int)x;
     double w = x - k;
-    return (1.0 - w) * s->C0[k * N + j] + w * s->C0[(k + 1) * N + j];
+    return (1.0 - w) * C0[k * N + j] + w * C0[(k + 1) * N + j];
 }
 
 // A full-drive box from a to b (s) with ramps of ramp s: 0.5 at a and b.
@@ -83,17 +82,28 @@ static double box(double t, double a, double b, double ramp)
     return fmin(fmax((t - a) / ramp + 0.5, 0.0), 1.0) * fmin(fmax((b - t) / ramp + 0.5, 0.0), 1.0);
 }
 
-// Coefficient j at time t of C(t) changed by c.
-static double changed_at(const msyn_skel_throw *s, const msyn_skel_throw_change *c, int j, double t)
+double msyn_skel_throw_change_value(const double *C0, int n_target, int n_syn, double t0,
+                                    double period, const msyn_skel_throw_change *c, int j, double t)
 {
-    if (!c->bursts)
-        return fmax(0.0, c->gain[j] * recorded_at(s, j, t - c->shift[j]));
+    if (!c->bursts) {
+        double pace = c->pace > 0 ? c->pace : 1.0;
+        double v = fmax(0.0, c->gain[j] * recorded_at(C0, n_target, n_syn, t0, period, j,
+                                                      c->pivot + (t - c->pivot - c->shift[j]) / pace));
+        return c->c_max > 0 ? fmin(c->c_max, v) : v;
+    }
     double v = 0.0;
     for (int b = 0; b < MSYN_ST_BURSTS; b++)
         if (c->burst_len[j][b] > 0)
             v = fmax(v, box(t, c->burst_on[j][b], c->burst_on[j][b] + c->burst_len[j][b],
                             c->burst_ramp));
     return v;
+}
+
+// Coefficient j at time t of C(t) changed by c.
+static double changed_at(const msyn_skel_throw *s, const msyn_skel_throw_change *c, int j, double t)
+{
+    return msyn_skel_throw_change_value(s->C0, s->n_target, s->n_syn, s->target_time[0],
+                                        s->target_time[1] - s->target_time[0], c, j, t);
 }
 
 // One rollout: C changed by c (NULL: recorded), the ball created at the start
@@ -121,7 +131,7 @@ static int rollout(msyn_skel_throw *s, const msyn_skel_throw_change *c, const ms
     double q[3], best = -1, dt = s->sim.def.dt;
     if (r)
         r->n_path = 0;
-    for (int k = 0; !rc && k + 1 < nt; k++) {
+    for (int k = 0; !rc && k + 1 < nt && s->target_time[k] < s->hold_until; k++) {
         rc = msyn_throw_sim_interval(&s->sim, s->model, s->st, s->C + k * N, MSYN_INPUT_EXCITATION, q);
         if (r)
             add_path(r, &s->ball, s->target_time[k + 1]);
@@ -301,6 +311,7 @@ static int find_direction(msyn_skel_throw *s, msyn_ball_def bd, msyn_skel_throw_
 int msyn_skel_throw_init(msyn_skel_throw *s, const msyn_skel_throw_def *def, char *err, size_t n)
 {
     memset(s, 0, sizeof *s);
+    s->hold_until = INFINITY;
     s->sk = def->skeleton;
     int rc = copy_def(s, def, err, n);
     if (!rc)
@@ -337,6 +348,21 @@ int msyn_skel_throw_eval(msyn_skel_throw *s, const msyn_skel_throw_change *c, do
     r->evaluations = 1;
     int rc = rollout(s, c, &bd, r, NULL, NULL);
     r->c_change_rms = change_rms(s);
+    return rc;
+}
+
+int msyn_skel_throw_hold(msyn_skel_throw *s, const msyn_skel_throw_change *c, double hold_until,
+                         double *rows, int cap, int *n_rows)
+{
+    msyn_ball_def bd = s->ball_def;
+    bd.release_time = 1e9;
+    bd.target_distance = 0;
+    s->held = rows, s->held_cap = cap, s->n_held = 0;
+    s->hold_until = hold_until;
+    int rc = rollout(s, c, &bd, NULL, NULL, NULL);
+    *n_rows = s->n_held;
+    s->held = NULL, s->held_cap = 0;
+    s->hold_until = INFINITY;
     return rc;
 }
 

@@ -63,8 +63,11 @@ typedef struct msyn_skel_throw_def {
 /// default ball held 8 cm below the hand body's centre, 3 s of flight.
 msyn_skel_throw_def msyn_default_skel_throw_def(void);
 
-/// How a throw's C(t) departs from the recorded c0_j(t): scaled and shifted,
-///   c_j(t) = max(0, gain_j c0_j(t - shift_j)),
+/// How a throw's C(t) departs from the recorded c0_j(t): scaled, shifted and
+/// (optionally) slowed down or sped up about the time pivot,
+///   c_j(t) = min(c_max, max(0, gain_j c0_j(pivot + (t - pivot - shift_j) / pace))),
+/// pace <= 0 taken as 1, c_max <= 0 as no cap (so a zeroed pace and cap are
+/// the plain gain-and-shift change),
 /// or, with bursts set, made anew of full-drive bursts,
 ///   c_j(t) = max over b of box(t; burst_on[j][b], burst_on[j][b] + burst_len[j][b]),
 /// box(t; a, b) 1 between a and b with linear ramps of burst_ramp s centred on
@@ -72,11 +75,18 @@ msyn_skel_throw_def msyn_default_skel_throw_def(void);
 typedef struct msyn_skel_throw_change {
     double gain[MSYN_ST_NMAX];
     double shift[MSYN_ST_NMAX]; ///< s
+    double pace;                ///< time scale of the recorded C(t) (1, or <= 0: its own pace)
+    double pivot;               ///< s: the time the pace scales about
+    double c_max;               ///< > 0: C(t) capped at it (an excitation cannot pass 1)
     int bursts;                 ///< 1: C(t) is the bursts (gain and shift unused)
     double burst_on[MSYN_ST_NMAX][MSYN_ST_BURSTS], burst_len[MSYN_ST_NMAX][MSYN_ST_BURSTS]; ///< s
     double burst_ramp;          ///< s
 } msyn_skel_throw_change;
 
+/// c_j(t) of C(t) changed by c, from the recorded C0 (n_target x n_syn rows at
+/// times t0 + k period, linear between them, held past the ends).
+double msyn_skel_throw_change_value(const double *C0, int n_target, int n_syn, double t0,
+                                    double period, const msyn_skel_throw_change *c, int j, double t);
 /// The recorded C(t): gains 1, shifts 0, no bursts.
 msyn_skel_throw_change msyn_skel_throw_recorded(void);
 
@@ -146,6 +156,7 @@ typedef struct msyn_skel_throw {
     /// (t, x, y, z, vx, vy, vz) after each step, at most held_cap rows.
     double *held;
     int n_held, held_cap;
+    double hold_until;        ///< a rollout's intervals stop here (INFINITY but in msyn_skel_throw_hold)
     /// Optional: called at every sample of a throw (10 ms) and of the flight after it.
     void (*on_sample)(void *ctx, const struct msyn_skel_throw *s, double t);
     void *sample_ctx;
@@ -176,6 +187,15 @@ void msyn_skel_throw_free(msyn_skel_throw *s);
 /// target_distance 0: no target.
 int msyn_skel_throw_eval(msyn_skel_throw *s, const msyn_skel_throw_change *c, double release_time,
                          double target_distance, msyn_skel_throw_result *r);
+/// Throw with C(t) changed by c (NULL: the recorded C) and never let the ball
+/// go, up to hold_until (s; the whole motion if later): the held ball's state
+/// (t, x, y, z, vx, vy, vz) after every step into rows (7 doubles each, at
+/// most cap rows), their count into *n_rows. A ball released at a row's time
+/// t (release_time t - dt / 2) leaves in exactly that state, so each row's
+/// landing follows as free flight (the release time solved, not searched).
+/// 0 or MSYN_EDIVERGED.
+int msyn_skel_throw_hold(msyn_skel_throw *s, const msyn_skel_throw_change *c, double hold_until,
+                         double *rows, int cap, int *n_rows);
 /// c_j at target sample k of a throw's C(t) (r NULL: the recorded C).
 double msyn_skel_throw_coeff(const msyn_skel_throw *s, const msyn_skel_throw_result *r, int k, int j);
 /// Adapt C(t) (gains and shifts; bursts where those cannot reach) and the

@@ -1,0 +1,520 @@
+#include "throw_atlas.h"
+#include "pool.h"
+#include "throw_atlas_internal.h"
+
+#include <math.h>
+#include <nlopt.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+double msyn_atlas_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+msyn_atlas_options msyn_default_atlas_options(void)
+{
+    msyn_atlas_options o = {
+        .d0 = 2.0, .d1 = 9.0, .dstep = 0.5, .h0 = 0.0, .h1 = 2.0, .hstep = 0.5, .threads = 1,
+        .reach_radius = 0.1, .landing_scale = 0.01, .w_change = 0.01, .shift_scale = 0.02,
+        .pace_scale = 0.05, .w_gain = 0.1, .gain_spread = 0.2, .w_release = 1.0, .release_scale = 0.02, .gain_max = 3.0,
+        .shift_max = 0.15, .pace_min = 0.6, .pace_max = 1.4, .release_window = 0.1, .evals = 160,
+        .stop_error = 0.003, .predictive_stops = 1};
+    return o;
+}
+
+// FNV-1a 64 over n bytes, continuing from h.
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+void msyn_throw_atlas_fingerprints(const msyn_skel_throw *s, char model_fp[17], char synergy_fp[17])
+{
+    uint64_t h = 14695981039346656037ull;
+    char *json = msyn_param_set_to_json(&s->ps);
+    if (json)
+        h = fnv(h, json, strlen(json));
+    free(json);
+    h = fnv(h, s->target, sizeof(double) * 3 * (size_t)s->n_target);
+    h = fnv(h, s->target_time, sizeof(double) * (size_t)s->n_target);
+    if (s->kin.n_samples)
+        h = fnv(h, s->kin.value, sizeof(double) * (size_t)s->kin.n_samples * (size_t)s->kin.n_channels);
+    const msyn_ball_def *b = &s->ball_def;
+    double ball[5] = {b->mass, b->radius, b->grip_offset[0], b->grip_offset[1], b->grip_offset[2]};
+    h = fnv(h, ball, sizeof ball);
+    snprintf(model_fp, 17, "%016llx", (unsigned long long)h);
+    uint64_t w = 14695981039346656037ull;
+    w = fnv(w, &s->n_syn, sizeof s->n_syn);
+    w = fnv(w, s->W, sizeof(double) * (size_t)s->n_muscles * (size_t)s->n_syn);
+    w = fnv(w, s->C0, sizeof(double) * (size_t)s->n_target * (size_t)s->n_syn);
+    snprintf(synergy_fp, 17, "%016llx", (unsigned long long)w);
+}
+
+// The spawn point in the skeleton's frame: the kinematics' first root (x, y).
+static void spawn_of(const msyn_skel_throw *s, double sp[2])
+{
+    sp[0] = sp[1] = 0.0;
+    if (s->kin.n_samples > 0 && s->kin.n_channels >= 2) {
+        double *q = malloc(sizeof(double) * (size_t)s->kin.n_channels);
+        int cursor = 0;
+        if (q) {
+            msyn_signal_at(&s->kin, s->target_time[0], q, &cursor);
+            sp[0] = q[0], sp[1] = q[1];
+        }
+        free(q);
+    }
+}
+
+static int grid_count(double a, double b, double step)
+{
+    if (!(step > 0) || !isfinite(a) || !isfinite(b) || b < a)
+        return 0;
+    return (int)floor((b - a) / step + 1e-9) + 1;
+}
+
+int msyn_throw_atlas_init(msyn_throw_atlas *a, const msyn_skel_throw *s,
+                          const msyn_atlas_options *o, char *err, size_t n)
+{
+    memset(a, 0, sizeof *a);
+    a->nd = grid_count(o->d0, o->d1, o->dstep);
+    a->nh = grid_count(o->h0, o->h1, o->hstep);
+    if (a->nd < 1 || a->nh < 1 || (long)a->nd * a->nh > MSYN_ATLAS_MAX_CELLS || !(o->d0 > 0) ||
+        !(o->h0 >= 0))
+        return msyn_fail(err, n, MSYN_EINVAL, "atlas: grid d %g:%g:%g, h %g:%g:%g must be d0 > 0, "
+                         "h0 >= 0, steps > 0, at most %d cells", o->d0, o->d1, o->dstep, o->h0,
+                         o->h1, o->hstep, MSYN_ATLAS_MAX_CELLS);
+    if (!(o->reach_radius > 0) || !(o->landing_scale > 0) || !(o->evals > 0) ||
+        !(o->pace_min > 0) || !(o->pace_max >= o->pace_min) || !(o->gain_max > 0) ||
+        !(o->shift_max >= 0) || !(o->release_window > 0) || !(o->shift_scale > 0) ||
+        !(o->pace_scale > 0) || !(o->release_scale > 0))
+        return msyn_fail(err, n, MSYN_EINVAL, "atlas options: reach_radius, landing_scale, evals, "
+                         "gain_max, release_window and the scales must be > 0, 0 < pace_min <= "
+                         "pace_max");
+    a->d0 = o->d0, a->dstep = o->dstep, a->h0 = o->h0, a->hstep = o->hstep;
+    a->n_syn = s->n_syn, a->n_target = s->n_target;
+    a->t0 = s->target_time[0], a->period = s->target_time[1] - s->target_time[0];
+    a->pivot = s->release0, a->dt = s->sim.def.dt, a->reach_radius = o->reach_radius;
+    a->ball_radius = s->ball_def.radius;
+    dVector3 g;
+    dWorldGetGravity(s->sk->world, g);
+    a->gravity = -g[2];
+    a->predictive_stops = o->predictive_stops;
+    spawn_of(s, a->spawn);
+    msyn_throw_atlas_fingerprints(s, a->model_fp, a->synergy_fp);
+    a->cell = calloc((size_t)a->nd * a->nh, sizeof *a->cell);
+    a->C0 = malloc(sizeof(double) * (size_t)a->n_target * a->n_syn);
+    if (!a->cell || !a->C0) {
+        msyn_throw_atlas_free(a);
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    }
+    memcpy(a->C0, s->C0, sizeof(double) * (size_t)a->n_target * a->n_syn);
+    for (int ih = 0; ih < a->nh; ih++)
+        for (int id = 0; id < a->nd; id++) {
+            msyn_atlas_cell *c = &a->cell[ih * a->nd + id];
+            c->d = a->d0 + id * a->dstep, c->h = a->h0 + ih * a->hstep;
+            c->error = INFINITY;
+        }
+    return 0;
+}
+
+void msyn_throw_atlas_free(msyn_throw_atlas *a)
+{
+    free(a->cell);
+    free(a->C0);
+    memset(a, 0, sizeof *a);
+}
+
+msyn_skel_throw_change msyn_throw_shape_change(const msyn_throw_atlas *a, const msyn_throw_shape *sh)
+{
+    msyn_skel_throw_change c = msyn_skel_throw_recorded();
+    for (int j = 0; j < a->n_syn; j++)
+        c.gain[j] = sh->gain[j], c.shift[j] = sh->shift[j];
+    c.pace = sh->pace, c.pivot = a->pivot, c.c_max = 1.0;
+    return c;
+}
+
+double msyn_throw_shape_correlation(const msyn_throw_atlas *a, const msyn_throw_shape *sh)
+{
+    msyn_skel_throw_change c = msyn_throw_shape_change(a, sh);
+    int N = a->n_syn, nt = a->n_target, m = N * nt;
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    for (int j = 0; j < N; j++)
+        for (int k = 0; k < nt; k++) {
+            double t = a->t0 + k * a->period, x = a->C0[k * N + j];
+            double y = msyn_skel_throw_change_value(a->C0, nt, N, a->t0, a->period, &c, j, t);
+            sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+        }
+    double vx = sxx - sx * sx / m, vy = syy - sy * sy / m;
+    return vx > 0 && vy > 0 ? (sxy - sx * sy / m) / sqrt(vx * vy) : NAN;
+}
+
+int msyn_atlas_land_at(double h, double radius, double g, double dt, const double *p,
+                       const double *v, double L[3])
+{
+    double vz = v[2] - 0.5 * g * dt, z0 = p[2] - radius - h, disc = vz * vz + 2 * g * z0;
+    if (disc < 0)
+        return 1;
+    double tau = (vz + sqrt(disc)) / g;
+    if (!(tau > 0))
+        return 1;
+    L[0] = p[0] + v[0] * tau, L[1] = p[1] + v[1] * tau, L[2] = h;
+    return 0;
+}
+
+// One cell's fit state.
+typedef struct cell_ctx {
+    msyn_skel_throw *s;
+    const msyn_throw_atlas *a;
+    const msyn_atlas_options *o;
+    double d, h, lo_t, hi_t;
+    double *rows;
+    int cap, rollouts, diverged;
+    nlopt_opt opt;
+    double release_ref;         ///< the release the cost measures from: the start's
+    int mode;                   ///< 0: x = a gain factor on base; 1: x = the gains; 2: every number
+    msyn_throw_shape base;
+    // the best so far
+    double best_cost, best_error;
+    msyn_throw_shape best;
+    double best_row[7], best_L[3];
+} cell_ctx;
+
+msyn_release_pick msyn_atlas_pick_release(const msyn_throw_atlas *a, const double *rows,
+                                          int n_rows, double d, double h, double lo_t,
+                                          double hi_t, double ls, double w_release,
+                                          double release_scale, double release_ref)
+{
+    msyn_release_pick best = {.row = -1, .cost = INFINITY, .error = INFINITY};
+    for (int i = 0; i < n_rows; i++) {
+        const double *r = rows + 7 * i;
+        double L[3];
+        if (r[0] < lo_t || r[0] > hi_t || r[6] < 0.0 ||
+            msyn_atlas_land_at(h, a->ball_radius, a->gravity, a->dt, r + 1, r + 4, L))
+            continue;
+        double e = fabs(hypot(L[0] - a->spawn[0], L[1] - a->spawn[1]) - d);
+        double tr = (r[0] - release_ref) / release_scale;
+        double cost = e * e / (ls * ls) + w_release * tr * tr;
+        if (cost < best.cost)
+            best = (msyn_release_pick){.row = i, .cost = cost, .error = e, .L = {L[0], L[1], L[2]}};
+    }
+    return best;
+}
+
+static msyn_throw_shape shape_of(const cell_ctx *f, const double *x)
+{
+    int N = f->a->n_syn;
+    msyn_throw_shape sh = f->base;
+    for (int j = 0; j < N; j++)
+        if (f->mode == 0)
+            sh.gain[j] = fmin(f->o->gain_max, f->base.gain[j] * x[0]);
+        else
+            sh.gain[j] = x[j];
+    if (f->mode == 2) {
+        sh.pace = exp(x[2 * N]);
+        for (int j = 0; j < N; j++)
+            sh.shift[j] = x[N + j];
+    }
+    return sh;
+}
+
+static double cell_cost(unsigned nx, const double *x, double *grad, void *data)
+{
+    (void)nx, (void)grad;
+    cell_ctx *f = data;
+    const msyn_atlas_options *o = f->o;
+    int N = f->a->n_syn, n_rows = 0;
+    msyn_throw_shape sh = shape_of(f, x);
+    msyn_skel_throw_change c = msyn_throw_shape_change(f->a, &sh);
+    f->rollouts++;
+    if (msyn_skel_throw_hold(f->s, &c, f->hi_t + f->a->dt, f->rows, f->cap, &n_rows)) {
+        f->diverged++;
+        return 1e6;
+    }
+    msyn_release_pick p = msyn_atlas_pick_release(f->a, f->rows, n_rows, f->d, f->h, f->lo_t, f->hi_t,
+                                  o->landing_scale, o->w_release, o->release_scale, f->release_ref);
+    if (p.row < 0)
+        return 1e6;
+    double mean = 0;
+    for (int j = 0; j < N; j++)
+        mean += sh.gain[j] / N;
+    double change = pow(log(sh.pace) / o->pace_scale, 2) + o->w_gain * N * (mean - 1) * (mean - 1);
+    for (int j = 0; j < N; j++)
+        change += pow((sh.gain[j] - mean) / o->gain_spread, 2) + pow(sh.shift[j] / o->shift_scale, 2);
+    double cost = p.cost + o->w_change * change;
+    if (cost < f->best_cost) {
+        f->best_cost = cost, f->best_error = p.error, f->best = sh;
+        memcpy(f->best_row, f->rows + 7 * p.row, sizeof f->best_row);
+        memcpy(f->best_L, p.L, sizeof f->best_L);
+    }
+    // a gain on the whole C(t) is a line search: done once within stop_error
+    if (p.error < o->stop_error && f->opt && f->mode == 0)
+        nlopt_force_stop(f->opt);
+    return cost;
+}
+
+// The cell from its fit's best throw.
+static void fill_cell(const cell_ctx *f, msyn_atlas_cell *c)
+{
+    const msyn_throw_atlas *a = f->a;
+    c->d = f->d, c->h = f->h;
+    c->shape = f->best;
+    c->shape.release = f->best_row[0] - 0.5 * a->dt;
+    c->error = f->best_error;
+    c->reachable = c->error <= a->reach_radius;
+    c->bursts = 0;
+    c->landing[0] = f->best_L[0] - a->spawn[0], c->landing[1] = f->best_L[1] - a->spawn[1];
+    c->landing[2] = f->h;
+    c->bearing = atan2(c->landing[1], c->landing[0]);
+    for (int k = 0; k < 3; k++)
+        c->release_pos[k] = f->best_row[1 + k] - (k < 2 ? a->spawn[k] : 0.0),
+        c->release_vel[k] = f->best_row[4 + k];
+    const double *v = c->release_vel;
+    c->release_speed = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    c->release_angle_deg = atan2(v[2], hypot(v[0], v[1])) * 180.0 / M_PI;
+    c->correlation = msyn_throw_shape_correlation(a, &c->shape);
+    c->rollouts = f->rollouts;
+}
+
+// One BOBYQA run over f's coordinates from x within [lo, hi].
+static void optimize(cell_ctx *f, int nx, double *x, const double *lo, const double *hi,
+                     const double *step0, int evals)
+{
+    double step[2 * MSYN_ST_NMAX + 1], l[2 * MSYN_ST_NMAX + 1], h[2 * MSYN_ST_NMAX + 1];
+    for (int i = 0; i < nx; i++) {
+        l[i] = lo[i], h[i] = hi[i];
+        x[i] = fmin(h[i], fmax(l[i], x[i]));
+        step[i] = fmin(step0[i], 0.25 * (h[i] - l[i]));
+        if (!(step[i] > 0)) // a degenerate range: a fixed coordinate
+            step[i] = 0.0, l[i] = h[i] = x[i];
+    }
+    f->opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
+    if (!f->opt)
+        return;
+    nlopt_set_lower_bounds(f->opt, l);
+    nlopt_set_upper_bounds(f->opt, h);
+    nlopt_set_min_objective(f->opt, cell_cost, f);
+    nlopt_set_initial_step(f->opt, step);
+    nlopt_set_maxeval(f->opt, evals);
+    nlopt_set_xtol_rel(f->opt, 1e-4);
+    double fx;
+    nlopt_optimize(f->opt, x, &fx);
+    nlopt_destroy(f->opt);
+    f->opt = NULL;
+}
+
+int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, double d, double h,
+                              const msyn_throw_shape *start, const msyn_atlas_options *o,
+                              msyn_atlas_cell *c, char *err, size_t n)
+{
+    double t_start = msyn_atlas_now();
+    int N = a->n_syn;
+    if (!(d > 0) || !(h >= 0) || !isfinite(d) || !isfinite(h))
+        return msyn_fail(err, n, MSYN_EINVAL, "atlas: cell d %g m must be > 0, h %g m >= 0", d, h);
+    cell_ctx f = {.s = s, .a = a, .o = o, .d = d, .h = h, .best_cost = INFINITY,
+                  .best_error = INFINITY};
+    f.lo_t = fmax(a->t0 + a->dt, a->pivot - o->release_window);
+    f.hi_t = fmin(a->t0 + (a->n_target - 1) * a->period, a->pivot + o->release_window);
+    f.cap = (int)ceil((f.hi_t - a->t0) / a->dt) + 4 * s->sim.steps_per_sample + 8;
+    f.rows = malloc(sizeof(double) * 7 * (size_t)f.cap);
+    if (!f.rows)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    f.base.pace = 1.0;
+    for (int j = 0; j < N; j++)
+        f.base.gain[j] = 1.0;
+    if (start)
+        f.base = *start;
+    if (!(f.base.pace > 0))
+        f.base.pace = 1.0;
+    f.release_ref = start ? start->release : a->pivot;
+    // stage 1: the start's C(t) scaled as a whole (the closest to the recorded
+    // one: a gain leaves the correlation 1 until the cap)
+    double x[2 * MSYN_ST_NMAX + 1] = {1.0}, lo[2 * MSYN_ST_NMAX + 1] = {0.0},
+           hi[2 * MSYN_ST_NMAX + 1] = {o->gain_max}, step[2 * MSYN_ST_NMAX + 1] = {0.05};
+    optimize(&f, 1, x, lo, hi, step, o->evals / 4);
+    // stage 2 while short of half the reach radius: every gain; stage 3: every number
+    for (f.mode = 1; f.mode <= 2 && f.best_error > 0.5 * o->reach_radius &&
+                     isfinite(f.best_cost) && f.rollouts < o->evals; f.mode++) {
+        msyn_throw_shape b = f.best;
+        f.base = b;
+        for (int j = 0; j < N; j++) {
+            x[j] = b.gain[j], lo[j] = 0.0, hi[j] = o->gain_max, step[j] = 0.1;
+            x[N + j] = b.shift[j], lo[N + j] = -o->shift_max, hi[N + j] = o->shift_max,
+                  step[N + j] = 0.02;
+        }
+        x[2 * N] = log(b.pace), lo[2 * N] = log(o->pace_min), hi[2 * N] = log(o->pace_max);
+        step[2 * N] = 0.05;
+        int nx = f.mode == 1 ? N : 2 * N + 1, left = o->evals - f.rollouts;
+        optimize(&f, nx, x, lo, hi, step, f.mode == 1 ? left / 2 : left);
+    }
+    free(f.rows);
+    if (!isfinite(f.best_cost))
+        return msyn_fail(err, n, f.diverged ? MSYN_EDIVERGED : MSYN_EOPTIM,
+                         "atlas: no throw reaches height %g m for d %g m", h, d);
+    memset(c, 0, sizeof *c);
+    fill_cell(&f, c);
+    c->seconds = msyn_atlas_now() - t_start;
+    return 0;
+}
+
+// The build's state shared by its jobs.
+typedef struct build_ctx {
+    msyn_throw_factory make;
+    void *make_ctx;
+    const msyn_atlas_options *o;
+    msyn_throw_atlas *a;
+    int *rc;                   ///< per height
+    char (*err)[256];          ///< per height
+    atomic_int done;
+} build_ctx;
+
+// A cell fitted (or left at its target with an infinite error if its fit failed).
+static void fit_one(build_ctx *b, msyn_skel_throw *s, int ih, int id, const msyn_throw_shape *start)
+{
+    msyn_throw_atlas *a = b->a;
+    msyn_atlas_cell *c = &a->cell[ih * a->nd + id];
+    char e[256];
+    if (msyn_throw_atlas_fit_cell(s, a, c->d, c->h, start, b->o, c, e, sizeof e)) {
+        double d = c->d, h = c->h;
+        memset(c, 0, sizeof *c);
+        c->d = d, c->h = h, c->error = 1e9, c->shape.pace = 1.0; // no throw landed there
+        for (int j = 0; j < a->n_syn; j++)
+            c->shape.gain[j] = 1.0;
+    }
+    int done = atomic_fetch_add(&b->done, 1) + 1;
+    if (b->o->progress)
+        b->o->progress(b->o->progress_ctx, done, a->nd * a->nh, c);
+}
+
+// The start of a sweep: the cell nearest the recorded throw's own distance at this height.
+static int first_cell(const msyn_throw_atlas *a, msyn_skel_throw *s, double h)
+{
+    msyn_throw_shape rec = {.pace = 1.0};
+    for (int j = 0; j < a->n_syn; j++)
+        rec.gain[j] = 1.0;
+    msyn_skel_throw_change c = msyn_throw_shape_change(a, &rec);
+    int cap = (int)ceil((a->pivot + 0.1 - a->t0) / a->dt) + 64, n_rows = 0, best = 0;
+    double *rows = malloc(sizeof(double) * 7 * (size_t)cap);
+    if (rows && !msyn_skel_throw_hold(s, &c, a->pivot + 0.05, rows, cap, &n_rows)) {
+        double L[3], bestd = INFINITY;
+        for (int i = 0; i < n_rows; i++) // the recorded release: the row nearest the pivot
+            if (fabs(rows[7 * i] - a->pivot) < bestd && !msyn_atlas_land_at(h, a->ball_radius, a->gravity,
+                                                                  a->dt, rows + 7 * i + 1,
+                                                                  rows + 7 * i + 4, L)) {
+                bestd = fabs(rows[7 * i] - a->pivot);
+                double r = hypot(L[0] - a->spawn[0], L[1] - a->spawn[1]);
+                best = (int)lround((r - a->d0) / a->dstep);
+            }
+    }
+    free(rows);
+    return best < 0 ? 0 : best >= a->nd ? a->nd - 1 : best;
+}
+
+// One height: its own throw object, d swept outwards from first_cell, each
+// cell started from the last reachable one.
+static void build_height(size_t i, int worker, void *ctx)
+{
+    (void)worker;
+    build_ctx *b = ctx;
+    msyn_throw_atlas *a = b->a;
+    int ih = (int)i;
+    msyn_skel_throw *s = calloc(1, sizeof *s);
+    if (!s) {
+        b->rc[ih] = msyn_fail(b->err[ih], sizeof b->err[ih], MSYN_ENOMEM, "out of memory");
+        return;
+    }
+    b->rc[ih] = b->make(b->make_ctx, s, b->err[ih], sizeof b->err[ih]);
+    if (b->rc[ih]) {
+        free(s);
+        return;
+    }
+    s->sk->predictive_stops = b->o->predictive_stops;
+    double h = a->h0 + ih * a->hstep;
+    int id0 = first_cell(a, s, h);
+    for (int dir = 1; dir >= -1; dir -= 2) {
+        const msyn_throw_shape *start = dir < 0 ? &a->cell[ih * a->nd + id0].shape : NULL;
+        for (int id = dir > 0 ? id0 : id0 - 1; id >= 0 && id < a->nd; id += dir) {
+            fit_one(b, s, ih, id, start);
+            const msyn_atlas_cell *c = &a->cell[ih * a->nd + id];
+            if (c->reachable || !start)
+                start = &c->shape;
+        }
+    }
+    msyn_skel_throw_free(s);
+    free(s);
+}
+
+int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_options *o,
+                           msyn_throw_atlas *a, char *err, size_t n)
+{
+    double t0 = msyn_atlas_now();
+    msyn_skel_throw *s = calloc(1, sizeof *s);
+    if (!s)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    int rc = make(ctx, s, err, n);
+    if (!rc) {
+        s->sk->predictive_stops = o->predictive_stops;
+        rc = msyn_throw_atlas_init(a, s, o, err, n);
+        msyn_skel_throw_free(s);
+    }
+    free(s);
+    if (rc)
+        return rc;
+    build_ctx b = {.make = make, .make_ctx = ctx, .o = o, .a = a};
+    b.rc = calloc((size_t)a->nh, sizeof *b.rc);
+    b.err = calloc((size_t)a->nh, sizeof *b.err);
+    msyn_pool *pool = b.rc && b.err ? msyn_pool_create(o->threads, err, n) : NULL;
+    if (!pool) {
+        free(b.rc), free(b.err);
+        msyn_throw_atlas_free(a);
+        return b.rc && b.err ? MSYN_ENOMEM : msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    }
+    atomic_init(&b.done, 0);
+    msyn_pool_run(pool, (size_t)a->nh, build_height, &b);
+    msyn_pool_destroy(pool);
+    for (int ih = 0; ih < a->nh && !rc; ih++)
+        if (b.rc[ih])
+            rc = msyn_fail(err, n, b.rc[ih], "%s", b.err[ih]);
+    free(b.rc), free(b.err);
+    if (rc)
+        msyn_throw_atlas_free(a);
+    else
+        a->build_seconds = msyn_atlas_now() - t0;
+    return rc;
+}
+
+int msyn_throw_atlas_summary(const msyn_throw_atlas *a, double *median_correlation,
+                             double *min_release_angle_deg)
+{
+    int nc = a->nd * a->nh, m = 0;
+    double *r = malloc(sizeof(double) * (size_t)(nc ? nc : 1)), lo = INFINITY;
+    for (int i = 0; i < nc; i++)
+        if (a->cell[i].reachable) {
+            if (r && isfinite(a->cell[i].correlation))
+                r[m++] = a->cell[i].correlation;
+            lo = fmin(lo, a->cell[i].release_angle_deg);
+        }
+    for (int i = 1; i < m; i++) // insertion sort: a few hundred cells at most
+        for (int k = i; k > 0 && r[k - 1] > r[k]; k--) {
+            double t = r[k];
+            r[k] = r[k - 1], r[k - 1] = t;
+        }
+    if (median_correlation)
+        *median_correlation = m ? (m % 2 ? r[m / 2] : 0.5 * (r[m / 2 - 1] + r[m / 2])) : NAN;
+    if (min_release_angle_deg)
+        *min_release_angle_deg = isfinite(lo) ? lo : NAN;
+    free(r);
+    int count = 0;
+    for (int i = 0; i < nc; i++)
+        count += a->cell[i].reachable;
+    return count;
+}
