@@ -159,9 +159,11 @@ $(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@echo "  LD      $@"
 	@$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
-# The bundled recorded twin (seed 1), regenerated bit-identically.
+# The bundled recorded twin (seed 1) and the throw atlas of its throw,
+# regenerated bit-identically (the atlas is the same for any thread count).
 data: $(BUILD)/msyn
 	$(BUILD)/msyn twin --seed 1 --out models/data/twin
+	$(BUILD)/msyn atlas --from-twin --threads 2 --out models/data/throw_atlas.json
 
 bench: $(BENCH)
 	$(BENCH) --json $(BUILD)/bench.json --cflags "$(OPT) $(SANFLAGS)"

@@ -6,6 +6,7 @@
 #include "json_file.h"
 #include "plot.h"
 #include "skel_throw.h"
+#include "throw_atlas_run.h"
 #include "throw_frames.h"
 #include "throw_input.h"
 #include "twin_throw.h"
@@ -25,7 +26,9 @@ static void help(FILE *fp)
             "usage: msyn throw [--from-twin | --synergies W.csv --coeffs C.csv --params P.json\n"
             "                  [--recorded T.csv] [--kinematics K.csv]] [--target-distance D[,D...]]\n"
             "                  [--release-time S] [--restitution E] [--friction MU]\n"
-            "                  [--report FILE.json] [--frames] --out DIR\n\n"
+            "                  [--report FILE.json] [--frames] --out DIR\n"
+            "       msyn throw [--atlas ATLAS.json] --target x,y,z [--target ...] [--refine-ms MS]\n"
+            "                  [model options as above] [--report FILE.json] --out DIR\n\n"
             "A recorded throw on the skeleton with a size-5 football (0.43 kg, r 0.11 m) in the\n"
             "right hand, released at peak hand speed along the throw direction; free flight,\n"
             "ground and target contacts through ODE. The other DOF follow the recorded motion.\n"
@@ -53,6 +56,14 @@ static void help(FILE *fp)
             "  --frames             pictures (cairo, side view) of the first target's throw (or the\n"
             "                       recorded one): DIR/frames/frame_NNN.png every 20 ms, DIR/strip.png,\n"
             "                       DIR/throw.gif (the frames animated, looping)\n"
+            "  --target x,y,z       a target point (m; the thrower stands at the origin, z up): the\n"
+            "                       throw planned from the atlas (interpolated, no simulation),\n"
+            "                       the character turned to face it, then thrown by a character\n"
+            "                       in a world with a platform at the target's height; the report\n"
+            "                       has per target landing_error_m, predicted_landing, plan_us,\n"
+            "                       refine_ms, rollouts, reachable\n"
+            "  --atlas ATLAS.json   the atlas (msyn atlas; default the bundled throw_atlas.json)\n"
+            "  --refine-ms MS       refine each plan with rollouts within MS ms (default 0: none)\n"
             "Writes DIR/report.json, DIR/C_recorded.csv, and per target DIR/C_adapted_<D>m.csv,\n"
             "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)).\n");
 }
@@ -212,6 +223,8 @@ typedef struct throw_run {
     msyn_skel_throw_options opt;  // the fits' (the defaults)
     msyn_skel_throw s;
     msyn_skel_throw_result res[MAX_TARGETS], nominal;
+    msyn_atlas_run points;        // --target: planned from an atlas
+    char atlas[4096];
     char recorded[4096], kinematics[4096]; // the bundled twin's, by default
 } throw_run;
 
@@ -248,7 +261,8 @@ static int parse_options(throw_run *r, int argc, char **argv)
         {"frames", no_argument, 0, 'F'},            {"synergies", required_argument, 0, 'W'},
         {"coeffs", required_argument, 0, 'C'},       {"params", required_argument, 0, 'P'},
         {"recorded", required_argument, 0, 'Q'},     {"kinematics", required_argument, 0, 'K'},
-        {0, 0, 0, 0}};
+        {"atlas", required_argument, 0, 'A'},        {"target", required_argument, 0, 'X'},
+        {"refine-ms", required_argument, 0, 'M'},    {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
         int bad = 0;
@@ -264,6 +278,9 @@ static int parse_options(throw_run *r, int argc, char **argv)
         case 'r': bad = msyn_cli_double("throw", "release-time", optarg, &r->release); break;
         case 'e': bad = msyn_cli_double("throw", "restitution", optarg, &r->restitution); break;
         case 'f': bad = msyn_cli_double("throw", "friction", optarg, &r->friction); break;
+        case 'A': r->points.atlas = optarg; break;
+        case 'X': bad = msyn_atlas_run_add_target(&r->points, optarg); break;
+        case 'M': bad = msyn_cli_double("throw", "refine-ms", optarg, &r->points.refine_ms); break;
         case 'R': r->report = optarg; break;
         case 'o': r->out = optarg; break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
@@ -290,6 +307,12 @@ static int check_options(throw_run *r)
         msg = "give --from-twin or --synergies/--coeffs/--params, not both";
     else if (!(r->restitution >= 0 && r->restitution <= 1) || !(r->friction >= 0))
         msg = "--restitution must be in [0, 1], --friction >= 0";
+    else if (r->points.n_targets && (r->nt || r->release >= 0 || r->frames))
+        msg = "--target goes without --target-distance, --release-time and --frames";
+    else if ((r->points.atlas || r->points.refine_ms) && !r->points.n_targets)
+        msg = "--atlas and --refine-ms go with --target";
+    else if (!(r->points.refine_ms >= 0 && r->points.refine_ms <= 60000))
+        msg = "--refine-ms must be in [0, 60000]";
     else if (r->nt && r->release >= 0)
         msg = "--release-time is adapted with --target-distance; give one";
     else if (r->release != -1 && !(r->release >= 0 && r->release <= 60))
@@ -483,7 +506,16 @@ static int throw_main(throw_run *r, int argc, char **argv)
     int status = parse_options(r, argc, argv);
     if (status >= 0)
         return status;
-    if ((status = check_options(r)) || (status = prepare(r)) || (status = run(r)))
+    if ((status = check_options(r)) || (status = prepare(r)))
+        return status;
+    if (r->points.n_targets) { // target points, planned from an atlas
+        r->points.out = r->out, r->points.report = r->report;
+        if ((status = msyn_cli_bundled("throw", &r->points.atlas, "throw_atlas.json", r->atlas,
+                                       sizeof r->atlas)))
+            return status;
+        return msyn_atlas_run_targets(&r->points, &r->s);
+    }
+    if ((status = run(r)))
         return status;
     int hits = print_summary(r);
     if (msyn_cli_mkdir("throw", r->out))

@@ -338,6 +338,17 @@ void msyn_character_def_set_motion(msyn_character_def *d, const msyn_character_m
     d->kinematics = &m->kinematics, d->kinematics_rate = NULL;
 }
 
+void msyn_character_def_set_throw(msyn_character_def *d, const msyn_skel_throw *s)
+{
+    d->params = &s->ps;
+    d->W = s->W, d->n_synergies = s->n_syn, d->C = s->C0;
+    d->target_time = s->target_time, d->target = s->target, d->n_target = s->n_target;
+    d->kinematics = s->kin.n_samples ? &s->kin : NULL;
+    d->kinematics_rate = s->kin_rate.n_samples ? &s->kin_rate : NULL;
+    d->ball = s->ball_def;
+    d->dt = s->sim.def.dt;
+}
+
 msyn_thrower_place msyn_character_place(const msyn_character_def *d)
 {
     msyn_thrower_place p;

@@ -102,6 +102,10 @@ void msyn_character_motion_free(msyn_character_motion *m);
 /// Point d's motion fields (params, W, C, targets, kinematics) at m.
 void msyn_character_def_set_motion(msyn_character_def *d, const msyn_character_motion *m);
 
+/// Point d's motion fields at prepared throw s's own copies (muscle
+/// parameters, W, recorded C(t), targets, kinematics) and its ball; s must
+/// outlive the character.
+void msyn_character_def_set_throw(msyn_character_def *d, const msyn_skel_throw *s);
 /// Where a definition's character stands, for msyn_throw_plan: position and up.
 msyn_thrower_place msyn_character_place(const msyn_character_def *d);
 /// Make d throw a planned throw (plugin/throw_atlas.h): its heading faces the

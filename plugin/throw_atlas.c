@@ -23,7 +23,7 @@ msyn_atlas_options msyn_default_atlas_options(void)
     msyn_atlas_options o = {
         .d0 = 2.0, .d1 = 9.0, .dstep = 0.5, .h0 = 0.0, .h1 = 2.0, .hstep = 0.5, .threads = 1,
         .reach_radius = 0.1, .landing_scale = 0.01, .w_change = 0.01, .shift_scale = 0.02,
-        .pace_scale = 0.05, .w_gain = 0.1, .gain_spread = 0.2, .w_release = 1.0, .release_scale = 0.02, .gain_max = 3.0,
+        .pace_scale = 0.05, .w_gain = 0.1, .gain_spread = 0.2, .w_release = 10.0, .release_scale = 0.02, .gain_max = 3.0,
         .shift_max = 0.15, .pace_min = 0.6, .pace_max = 1.4, .release_window = 0.1, .evals = 160,
         .stop_error = 0.003, .predictive_stops = 1};
     return o;
@@ -372,18 +372,42 @@ typedef struct build_ctx {
     void *make_ctx;
     const msyn_atlas_options *o;
     msyn_throw_atlas *a;
-    int *rc;                   ///< per height
-    char (*err)[256];          ///< per height
+    msyn_skel_throw **sim;     ///< per worker, made on first use
+    int *rc;                   ///< per worker
+    char (*err)[256];          ///< per worker
+    int ih;                    ///< the row the current run fits
     atomic_int done;
 } build_ctx;
 
-// A cell fitted (or left at its target with an infinite error if its fit failed).
+// The worker's throw object (made on its first job); NULL after a failure.
+static msyn_skel_throw *worker_sim(build_ctx *b, int worker)
+{
+    if (b->sim[worker] || b->rc[worker])
+        return b->sim[worker];
+    msyn_skel_throw *s = calloc(1, sizeof *s);
+    if (!s) {
+        b->rc[worker] = msyn_fail(b->err[worker], sizeof b->err[worker], MSYN_ENOMEM, "out of memory");
+        return NULL;
+    }
+    b->rc[worker] = b->make(b->make_ctx, s, b->err[worker], sizeof b->err[worker]);
+    if (b->rc[worker]) {
+        free(s);
+        return NULL;
+    }
+    s->sk->predictive_stops = b->o->predictive_stops;
+    return b->sim[worker] = s;
+}
+
+// A cell fitted (or, if its fit failed, left at its target with a 1e9 m error).
 static void fit_one(build_ctx *b, msyn_skel_throw *s, int ih, int id, const msyn_throw_shape *start)
 {
     msyn_throw_atlas *a = b->a;
     msyn_atlas_cell *c = &a->cell[ih * a->nd + id];
     char e[256];
-    if (msyn_throw_atlas_fit_cell(s, a, c->d, c->h, start, b->o, c, e, sizeof e)) {
+    double d0 = c->d, h0 = c->h;
+    // a start no throw of which gets there: the recorded throw instead
+    if (msyn_throw_atlas_fit_cell(s, a, d0, h0, start, b->o, c, e, sizeof e) &&
+        (!start || msyn_throw_atlas_fit_cell(s, a, d0, h0, NULL, b->o, c, e, sizeof e))) {
         double d = c->d, h = c->h;
         memset(c, 0, sizeof *c);
         c->d = d, c->h = h, c->error = 1e9, c->shape.pace = 1.0; // no throw landed there
@@ -395,7 +419,7 @@ static void fit_one(build_ctx *b, msyn_skel_throw *s, int ih, int id, const msyn
         b->o->progress(b->o->progress_ctx, done, a->nd * a->nh, c);
 }
 
-// The start of a sweep: the cell nearest the recorded throw's own distance at this height.
+// The start of the first row's sweep: the cell nearest the recorded throw's own distance at h.
 static int first_cell(const msyn_throw_atlas *a, msyn_skel_throw *s, double h)
 {
     msyn_throw_shape rec = {.pace = 1.0};
@@ -407,9 +431,9 @@ static int first_cell(const msyn_throw_atlas *a, msyn_skel_throw *s, double h)
     if (rows && !msyn_skel_throw_hold(s, &c, a->pivot + 0.05, rows, cap, &n_rows)) {
         double L[3], bestd = INFINITY;
         for (int i = 0; i < n_rows; i++) // the recorded release: the row nearest the pivot
-            if (fabs(rows[7 * i] - a->pivot) < bestd && !msyn_atlas_land_at(h, a->ball_radius, a->gravity,
-                                                                  a->dt, rows + 7 * i + 1,
-                                                                  rows + 7 * i + 4, L)) {
+            if (fabs(rows[7 * i] - a->pivot) < bestd &&
+                !msyn_atlas_land_at(h, a->ball_radius, a->gravity, a->dt, rows + 7 * i + 1,
+                                    rows + 7 * i + 4, L)) {
                 bestd = fabs(rows[7 * i] - a->pivot);
                 double r = hypot(L[0] - a->spawn[0], L[1] - a->spawn[1]);
                 best = (int)lround((r - a->d0) / a->dstep);
@@ -419,38 +443,35 @@ static int first_cell(const msyn_throw_atlas *a, msyn_skel_throw *s, double h)
     return best < 0 ? 0 : best >= a->nd ? a->nd - 1 : best;
 }
 
-// One height: its own throw object, d swept outwards from first_cell, each
-// cell started from the last reachable one.
-static void build_height(size_t i, int worker, void *ctx)
+// The first row (h0): d swept outwards from first_cell, each cell started
+// from the last reachable one.
+static void build_first_row(size_t i, int worker, void *ctx)
 {
-    (void)worker;
+    (void)i;
     build_ctx *b = ctx;
     msyn_throw_atlas *a = b->a;
-    int ih = (int)i;
-    msyn_skel_throw *s = calloc(1, sizeof *s);
-    if (!s) {
-        b->rc[ih] = msyn_fail(b->err[ih], sizeof b->err[ih], MSYN_ENOMEM, "out of memory");
+    msyn_skel_throw *s = worker_sim(b, worker);
+    if (!s)
         return;
-    }
-    b->rc[ih] = b->make(b->make_ctx, s, b->err[ih], sizeof b->err[ih]);
-    if (b->rc[ih]) {
-        free(s);
-        return;
-    }
-    s->sk->predictive_stops = b->o->predictive_stops;
-    double h = a->h0 + ih * a->hstep;
-    int id0 = first_cell(a, s, h);
+    int id0 = first_cell(a, s, a->h0);
     for (int dir = 1; dir >= -1; dir -= 2) {
-        const msyn_throw_shape *start = dir < 0 ? &a->cell[ih * a->nd + id0].shape : NULL;
+        const msyn_throw_shape *start = dir < 0 ? &a->cell[id0].shape : NULL;
         for (int id = dir > 0 ? id0 : id0 - 1; id >= 0 && id < a->nd; id += dir) {
-            fit_one(b, s, ih, id, start);
-            const msyn_atlas_cell *c = &a->cell[ih * a->nd + id];
-            if (c->reachable || !start)
-                start = &c->shape;
+            fit_one(b, s, 0, id, start);
+            if (a->cell[id].reachable || !start)
+                start = &a->cell[id].shape;
         }
     }
-    msyn_skel_throw_free(s);
-    free(s);
+}
+
+// A cell of a later row, started from the cell below it (the same d): the
+// rows are continued upwards, so neighbours in h keep one kind of throw.
+static void build_up(size_t i, int worker, void *ctx)
+{
+    build_ctx *b = ctx;
+    msyn_skel_throw *s = worker_sim(b, worker);
+    if (s)
+        fit_one(b, s, b->ih, (int)i, &b->a->cell[(b->ih - 1) * b->a->nd + (int)i].shape);
 }
 
 int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_options *o,
@@ -469,22 +490,32 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
     free(s);
     if (rc)
         return rc;
-    build_ctx b = {.make = make, .make_ctx = ctx, .o = o, .a = a};
-    b.rc = calloc((size_t)a->nh, sizeof *b.rc);
-    b.err = calloc((size_t)a->nh, sizeof *b.err);
-    msyn_pool *pool = b.rc && b.err ? msyn_pool_create(o->threads, err, n) : NULL;
+    msyn_pool *pool = msyn_pool_create(o->threads, err, n);
     if (!pool) {
-        free(b.rc), free(b.err);
         msyn_throw_atlas_free(a);
-        return b.rc && b.err ? MSYN_ENOMEM : msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+        return MSYN_ENOMEM;
     }
+    int T = msyn_pool_threads(pool);
+    build_ctx b = {.make = make, .make_ctx = ctx, .o = o, .a = a};
+    b.sim = calloc((size_t)T, sizeof *b.sim);
+    b.rc = calloc((size_t)T, sizeof *b.rc);
+    b.err = calloc((size_t)T, sizeof *b.err);
+    if (!b.sim || !b.rc || !b.err)
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     atomic_init(&b.done, 0);
-    msyn_pool_run(pool, (size_t)a->nh, build_height, &b);
+    if (!rc)
+        msyn_pool_run(pool, 1, build_first_row, &b);
+    for (b.ih = 1; !rc && b.ih < a->nh; b.ih++)
+        msyn_pool_run(pool, (size_t)a->nd, build_up, &b);
     msyn_pool_destroy(pool);
-    for (int ih = 0; ih < a->nh && !rc; ih++)
-        if (b.rc[ih])
-            rc = msyn_fail(err, n, b.rc[ih], "%s", b.err[ih]);
-    free(b.rc), free(b.err);
+    for (int w = 0; b.sim && w < T; w++) {
+        if (!rc && b.rc[w])
+            rc = msyn_fail(err, n, b.rc[w], "%s", b.err[w]);
+        if (b.sim[w])
+            msyn_skel_throw_free(b.sim[w]);
+        free(b.sim[w]);
+    }
+    free(b.sim), free(b.rc), free(b.err);
     if (rc)
         msyn_throw_atlas_free(a);
     else

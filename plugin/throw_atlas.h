@@ -29,9 +29,13 @@
 // plan held, solves its release again, and takes secant steps on the distance
 // it asks the atlas for until the predicted landing is within tolerance.
 //
-// Re-entrant: no state outside the objects; msyn_throw_atlas_build runs one
-// job per height (its own throw object and ODE world, continuation along d)
-// on a thread pool, so the atlas is bitwise the same for any thread count.
+// Re-entrant: no state outside the objects. msyn_throw_atlas_build fits the
+// first row (h0) along d (continuation outwards from the recorded throw's
+// distance), then each higher row's cells in parallel, each started from the
+// cell below it (continuation upwards: neighbours keep one kind of throw);
+// one throw object and ODE world per pool worker, a rollout's result
+// independent of what the object threw before, so the atlas is bitwise the
+// same for any thread count.
 #ifndef MSYN_THROW_ATLAS_H
 #define MSYN_THROW_ATLAS_H
 
@@ -68,7 +72,7 @@ typedef struct msyn_atlas_cell {
     double release_speed, release_angle_deg; ///< m/s; degrees above horizontal (>= 0)
     double correlation;         ///< Pearson's r of C(t) with the recorded C(t), all samples and synergies
     int rollouts;               ///< simulated for the fit
-    double seconds;             ///< the fit's wall time
+    double seconds;             ///< the fit's wall time (not in the file: it would differ run to run)
 } msyn_atlas_cell;
 
 /// An atlas (msyn_throw_atlas_free). cell[ih * nd + id] is (d0 + id dstep, h0 + ih hstep).
@@ -87,7 +91,7 @@ typedef struct msyn_throw_atlas {
     double gravity;             ///< m/s^2 (> 0, down)
     int predictive_stops;       ///< the physics the cells were fitted with
     char model_fp[17], synergy_fp[17]; ///< hex FNV-1a 64 of the model and of W, C0
-    double build_seconds;
+    double build_seconds;       ///< (not in the file)
 } msyn_throw_atlas;
 
 /// Progress from the build's workers (concurrently: the callback must be thread-safe).
@@ -111,7 +115,7 @@ typedef struct msyn_atlas_options {
     double w_gain;              ///< [0.1]
     double gain_spread;         ///< [0.2]
     double shift_scale, pace_scale; ///< [0.02 s, 0.05]
-    double w_release, release_scale; ///< [1, 0.02 s]
+    double w_release, release_scale; ///< [10, 0.02 s]
     double gain_max;            ///< gains in [0, gain_max] [3]
     double shift_max;           ///< |shift| <= it (s) [0.15]
     double pace_min, pace_max;  ///< [0.6, 1.4]
@@ -140,9 +144,10 @@ void msyn_throw_atlas_free(msyn_throw_atlas *a);
 int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, double d, double h,
                               const msyn_throw_shape *start, const msyn_atlas_options *o,
                               msyn_atlas_cell *c, char *err, size_t err_len);
-/// Build the whole atlas: one job per height on o->threads, each making its
-/// throw with make(ctx) and sweeping d outwards from the cell nearest the
-/// recorded throw's landing, every cell started from the last. 0 or a code.
+/// Build the whole atlas on o->threads (each worker's throw made with
+/// make(ctx)): the first row swept outwards along d from the cell nearest the
+/// recorded throw's landing, each cell started from the last reachable one;
+/// every later row's cells in parallel, each started from the cell below. 0 or a code.
 int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_options *o,
                            msyn_throw_atlas *a, char *err, size_t err_len);
 /// The recorded throw's change (pace, pivot, cap) with a shape's numbers.
@@ -154,7 +159,8 @@ double msyn_throw_shape_correlation(const msyn_throw_atlas *a, const msyn_throw_
 int msyn_throw_atlas_summary(const msyn_throw_atlas *a, double *median_correlation,
                              double *min_release_angle_deg);
 
-/// Write as JSON (format, version, fingerprints, grid, recorded C(t), cells); atomically.
+/// Write as JSON (format, version, fingerprints, grid, recorded C(t), cells;
+/// no wall times, so a rebuild writes the same bytes); atomically.
 int msyn_throw_atlas_write(const char *path, const msyn_throw_atlas *a, char *err, size_t err_len);
 /// Read one; MSYN_EIO/MSYN_EPARSE/MSYN_EINVAL naming the file and field for
 /// another format or version, a missing or non-finite field, a truncated file.

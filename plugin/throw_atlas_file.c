@@ -38,7 +38,6 @@ static json_object *cell_json(const msyn_throw_atlas *a, const msyn_atlas_cell *
     json_object_object_add(o, "release_angle_deg", json_object_new_double(c->release_angle_deg));
     json_object_object_add(o, "c_correlation", json_object_new_double(c->correlation));
     json_object_object_add(o, "rollouts", json_object_new_int(c->rollouts));
-    json_object_object_add(o, "fit_seconds", json_object_new_double(c->seconds));
     return o;
 }
 
@@ -179,7 +178,6 @@ static void read_cell(reader *r, json_object *o, const msyn_throw_atlas *a, int 
     c->release_angle_deg = number(r, o, where, "release_angle_deg");
     c->correlation = number(r, o, where, "c_correlation");
     c->rollouts = integer(r, o, where, "rollouts");
-    c->seconds = number(r, o, where, "fit_seconds");
     if (!r->rc && !(c->shape.pace > 0))
         r->rc = msyn_fail(r->err, r->n, MSYN_EINVAL, "%s: %space %g must be > 0", r->path, where,
                           c->shape.pace);

@@ -1,0 +1,25 @@
+// `msyn throw --atlas`: throws to target points planned from a throw atlas
+// (plugin/throw_atlas.h), each executed by a character in a world of its own
+// (models/character.h), with a report per target.
+#ifndef MSYN_THROW_ATLAS_RUN_H
+#define MSYN_THROW_ATLAS_RUN_H
+
+#include "skel_throw.h"
+
+enum { MSYN_ATLAS_RUN_MAX_TARGETS = 64 };
+
+typedef struct msyn_atlas_run {
+    const char *atlas;          ///< path
+    double target[MSYN_ATLAS_RUN_MAX_TARGETS][3];
+    int n_targets;
+    double refine_ms;           ///< 0: no refinement
+    const char *out, *report;   ///< DIR, and the report (default DIR/report.json)
+} msyn_atlas_run;
+
+/// Parse "x,y,z" into r's next target; 0 or MSYN_EXIT_BAD_INPUT with a message.
+int msyn_atlas_run_add_target(msyn_atlas_run *r, const char *text);
+/// Read and check the atlas against throw s, plan and execute every target,
+/// print a line each, write the report; an exit status.
+int msyn_atlas_run_targets(const msyn_atlas_run *r, msyn_skel_throw *s);
+
+#endif

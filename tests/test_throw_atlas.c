@@ -1,0 +1,271 @@
+// The throw atlas (plugin/throw_atlas.h): bilinear interpolation at
+// hand-computed points (an unreachable corner dropped, outside the grid the
+// nearest reachable cell), the plan's heading and predicted landing in z-up
+// and y-up worlds, the JSON round trip and the refusal of another format,
+// version, model or synergy set, a truncated file and NaN cells; then a small
+// atlas of the twin's throw: the same bytes for 1 and 2 threads, releases
+// upward or level, and a refined plan a character lands within 1 cm of.
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "character.h"
+#include "ode_world.h"
+#include "test_dir.h"
+#include "throw_atlas.h"
+#include "twin_throw.h"
+
+// A 3 x 2 atlas (d 2, 3, 4 m; h 0, 1 m) of two synergies whose numbers are
+// linear in (d, h): gain_0 = d + 10 h, gain_1 = 1, shift_0 = 0.01 d, pace 1,
+// release 1 + 0.1 h; bearing 0.3 rad, landing 2 cm beyond d.
+static void synthetic(msyn_throw_atlas *a)
+{
+    memset(a, 0, sizeof *a);
+    a->nd = 3, a->nh = 2, a->d0 = 2, a->dstep = 1, a->h0 = 0, a->hstep = 1;
+    a->n_syn = 2, a->n_target = 4, a->t0 = 0, a->period = 0.5, a->pivot = 1, a->dt = 0.002;
+    a->reach_radius = 0.1, a->ball_radius = 0.11, a->gravity = 9.81, a->predictive_stops = 1;
+    a->spawn[0] = -0.25, a->spawn[1] = 0.5;
+    snprintf(a->model_fp, sizeof a->model_fp, "0123456789abcdef");
+    snprintf(a->synergy_fp, sizeof a->synergy_fp, "fedcba9876543210");
+    a->C0 = calloc(8, sizeof(double));
+    a->cell = calloc(6, sizeof *a->cell);
+    for (int i = 0; i < 8; i++)
+        a->C0[i] = 0.1 * i;
+    for (int ih = 0; ih < 2; ih++)
+        for (int id = 0; id < 3; id++) {
+            msyn_atlas_cell *c = &a->cell[ih * 3 + id];
+            c->d = 2 + id, c->h = ih;
+            c->shape.gain[0] = c->d + 10 * c->h, c->shape.gain[1] = 1;
+            c->shape.shift[0] = 0.01 * c->d, c->shape.pace = 1, c->shape.release = 1 + 0.1 * c->h;
+            c->reachable = 1, c->error = 0.02, c->bearing = 0.3;
+            c->landing[0] = (c->d + 0.02) * cos(0.3), c->landing[1] = (c->d + 0.02) * sin(0.3);
+            c->landing[2] = c->h, c->correlation = 0.9, c->release_angle_deg = 20, c->rollouts = 7;
+        }
+}
+
+static void interpolation_hand_points(void **st)
+{
+    (void)st;
+    msyn_throw_atlas a;
+    synthetic(&a);
+    msyn_throw_shape sh;
+    double psi, e;
+    int reach;
+    // (2.5, 0.25): corners (2,0) (3,0) (2,1) (3,1) weighted 0.375 0.375 0.125 0.125
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), 0);
+    assert_true(fabs(sh.gain[0] - 5.0) < 1e-12);  // 2.5 + 10 * 0.25
+    assert_true(fabs(sh.shift[0] - 0.025) < 1e-12);
+    assert_true(fabs(sh.release - 1.025) < 1e-12);
+    assert_true(fabs(psi - 0.3) < 1e-12 && fabs(e - 0.02) < 1e-12 && reach == 1);
+    // corner (3, 1) unreachable: weights 0.375, 0.375, 0.125 renormalised by 0.875
+    a.cell[1 * 3 + 1].reachable = 0;
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), 0);
+    double want = (0.375 * 2 + 0.375 * 3 + 0.125 * 12) / 0.875;
+    assert_true(fabs(sh.gain[0] - want) < 1e-12);
+    assert_int_equal(reach, 0);
+    // on the grid's last cell exactly, and outside it: the nearest reachable cell
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 4.0, 1.0, &sh, &psi, &e, &reach), 0);
+    assert_true(fabs(sh.gain[0] - 14.0) < 1e-12 && reach == 1);
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 9.0, 0.2, &sh, &psi, &e, &reach), 0);
+    assert_true(fabs(sh.gain[0] - 4.0) < 1e-12 && reach == 0); // (4, 0)
+    for (int i = 0; i < 6; i++)
+        a.cell[i].reachable = 0;
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), MSYN_EINVAL);
+    msyn_throw_atlas_free(&a);
+}
+
+static void plan_geometry(void **st)
+{
+    (void)st;
+    msyn_throw_atlas a;
+    synthetic(&a);
+    char err[256];
+    // z up, thrower at (1, 2, 0.5); target 2.5 m away at bearing 1 rad, 0.25 m up
+    msyn_thrower_place pl = {{1, 2, 0.5}, {0, 0, 1}};
+    double T[3] = {1 + 2.5 * cos(1.0), 2 + 2.5 * sin(1.0), 0.75};
+    msyn_planned_throw p;
+    assert_int_equal(msyn_throw_plan(&a, &pl, T, NULL, &p, err, sizeof err), 0);
+    assert_true(fabs(p.d - 2.5) < 1e-12 && fabs(p.h - 0.25) < 1e-12);
+    assert_true(fabs(p.heading - 0.7) < 1e-12); // bearing 1 minus the landing's 0.3
+    assert_true(fabs(p.predicted_landing[0] - (1 + 2.52 * cos(1.0))) < 1e-12);
+    assert_true(fabs(p.predicted_landing[1] - (2 + 2.52 * sin(1.0))) < 1e-12);
+    assert_true(fabs(p.predicted_landing[2] - 0.75) < 1e-12);
+    assert_true(fabs(p.predicted_error - 0.02) < 1e-12 && p.reachable && !p.refined);
+    // y up: left is up x +x = -z, so a target along -z is at bearing +pi/2
+    msyn_thrower_place py = {{0, 0, 0}, {0, 1, 0}};
+    double Ty[3] = {0, 0.5, -3};
+    assert_int_equal(msyn_throw_plan(&a, &py, Ty, NULL, &p, err, sizeof err), 0);
+    assert_true(fabs(p.d - 3) < 1e-12 && fabs(p.h - 0.5) < 1e-12);
+    assert_true(fabs(p.heading - (M_PI / 2 - 0.3)) < 1e-12);
+    assert_true(fabs(p.predicted_landing[2] + 3.02) < 1e-12);
+    // the C(t) of the plan: min(1, max(0, g c0(pivot + (t - pivot - shift) / pace)))
+    double C[8];
+    msyn_throw_plan_coeffs(&a, &p, C);
+    for (int k = 0; k < 4; k++) { // g_1 = 1, shift_1 = 0: the recorded column
+        assert_true(fabs(C[2 * k + 1] - 0.1 * (2 * k + 1)) < 1e-12);
+        assert_true(C[2 * k] >= 0 && C[2 * k] <= 1);
+    }
+    double bad[3] = {NAN, 0, 0};
+    assert_int_equal(msyn_throw_plan(&a, &pl, bad, NULL, &p, err, sizeof err), MSYN_EINVAL);
+    msyn_throw_atlas_free(&a);
+}
+
+// The file's text with the first `from` replaced by `to`, into path.
+static void rewrite(const char *src, const char *path, const char *from, const char *to, long cut)
+{
+    FILE *f = fopen(src, "rb");
+    assert_non_null(f);
+    static char buf[1 << 20], out[1 << 20];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    if (cut > 0)
+        buf[cut] = 0;
+    char *at = from ? strstr(buf, from) : NULL;
+    if (from)
+        assert_non_null(at);
+    if (at)
+        snprintf(out, sizeof out, "%.*s%s%s", (int)(at - buf), buf, to, at + strlen(from));
+    else
+        snprintf(out, sizeof out, "%s", buf);
+    f = fopen(path, "wb");
+    fputs(out, f);
+    fclose(f);
+}
+
+static void refused(const char *path, const char *needle)
+{
+    msyn_throw_atlas b;
+    char err[512] = "";
+    assert_int_not_equal(msyn_throw_atlas_read(path, &b, err, sizeof err), 0);
+    print_message("refused: %s\n", err);
+    assert_non_null(strstr(err, path));
+    assert_non_null(strstr(err, needle));
+}
+
+static void json_round_trip_and_refusals(void **st)
+{
+    (void)st;
+    msyn_throw_atlas a, b;
+    synthetic(&a);
+    a.cell[4].reachable = 0, a.cell[4].error = 0.25;
+    char path[300], bad[300], err[512];
+    snprintf(path, sizeof path, "%s/atlas.json", test_dir);
+    snprintf(bad, sizeof bad, "%s/bad.json", test_dir);
+    assert_int_equal(msyn_throw_atlas_write(path, &a, err, sizeof err), 0);
+    assert_int_equal(msyn_throw_atlas_read(path, &b, err, sizeof err), 0);
+    assert_int_equal(b.nd, 3), assert_int_equal(b.nh, 2), assert_int_equal(b.n_syn, 2);
+    assert_string_equal(b.model_fp, a.model_fp);
+    assert_string_equal(b.synergy_fp, a.synergy_fp);
+    assert_memory_equal(b.C0, a.C0, 8 * sizeof(double));
+    assert_true(b.pivot == a.pivot && b.dt == a.dt && b.spawn[1] == a.spawn[1]);
+    for (int i = 0; i < 6; i++) { // every number bitwise
+        const msyn_atlas_cell *x = &a.cell[i], *y = &b.cell[i];
+        assert_memory_equal(&x->shape, &y->shape, sizeof x->shape);
+        assert_true(x->d == y->d && x->h == y->h && x->error == y->error);
+        assert_int_equal(x->reachable, y->reachable);
+        assert_memory_equal(x->landing, y->landing, sizeof x->landing);
+        assert_true(x->bearing == y->bearing && x->correlation == y->correlation);
+    }
+    msyn_throw_atlas_free(&b);
+    rewrite(path, bad, "\"version\": 1", "\"version\": 2", 0);
+    refused(bad, "version");
+    rewrite(path, bad, "msyn-throw-atlas", "msyn-other", 0);
+    refused(bad, "format");
+    rewrite(path, bad, "\"landing_error_m\": 0.25", "\"landing_error_m\": NaN", 0);
+    refused(bad, "cells[4].landing_error_m");
+    rewrite(path, bad, "\"pace\": 1", "\"pace\": -1", 0);
+    refused(bad, "pace");
+    rewrite(path, bad, "\"synergy_fingerprint\"", "\"synergy_print\"", 0);
+    refused(bad, "synergy_fingerprint");
+    rewrite(path, bad, NULL, NULL, 900);
+    refused(bad, "truncated");
+    // another model or synergy set: the twin's throw against these fingerprints
+    msyn_skel_throw s;
+    assert_int_equal(msyn_skel_throw_init_twin(&s, err, sizeof err), 0);
+    assert_int_equal(msyn_throw_atlas_check(&a, &s, path, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "model_fingerprint"));
+    msyn_throw_atlas_fingerprints(&s, a.model_fp, a.synergy_fp);
+    a.synergy_fp[0] = a.synergy_fp[0] == '0' ? '1' : '0';
+    assert_int_equal(msyn_throw_atlas_check(&a, &s, path, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "synergy_fingerprint"));
+    msyn_skel_throw_free(&s);
+    msyn_throw_atlas_free(&a);
+}
+
+static int make_twin(void *ctx, msyn_skel_throw *s, char *err, size_t n)
+{
+    (void)ctx;
+    return msyn_skel_throw_init_twin(s, err, n);
+}
+
+static void twin_atlas(void **st)
+{
+    (void)st;
+    char err[512];
+    msyn_atlas_options o = msyn_default_atlas_options();
+    o.d0 = 2.5, o.d1 = 3.0, o.h0 = 0.0, o.h1 = 0.5;
+    msyn_throw_atlas a1, a2;
+    o.threads = 1;
+    assert_int_equal(msyn_throw_atlas_build(make_twin, NULL, &o, &a1, err, sizeof err), 0);
+    o.threads = 2;
+    assert_int_equal(msyn_throw_atlas_build(make_twin, NULL, &o, &a2, err, sizeof err), 0);
+    assert_int_equal(a1.nd * a1.nh, 4);
+    for (int i = 0; i < 4; i++) {
+        const msyn_atlas_cell *x = &a1.cell[i], *y = &a2.cell[i];
+        assert_memory_equal(&x->shape, &y->shape, sizeof x->shape); // any thread count
+        assert_true(x->error == y->error && x->bearing == y->bearing);
+        print_message("cell d %.1f h %.1f: %.2f cm, release %.3f s at %.1f deg, r %.3f, %d rollouts\n",
+                      x->d, x->h, 100 * x->error, x->shape.release, x->release_angle_deg,
+                      x->correlation, x->rollouts);
+        assert_true(x->reachable && x->release_angle_deg >= 0.0);
+        assert_true(x->correlation > 0.8 && x->correlation <= 1.0 + 1e-12);
+    }
+    msyn_skel_throw s;
+    assert_int_equal(make_twin(NULL, &s, err, sizeof err), 0);
+    assert_int_equal(msyn_throw_atlas_check(&a1, &s, "atlas", err, sizeof err), 0);
+    // a refined plan, thrown by a character in a host world, lands where it says
+    msyn_character_def def = msyn_default_character_def();
+    msyn_character_def_set_throw(&def, &s);
+    def.position[0] = 2, def.position[1] = -1;
+    msyn_thrower_place pl = msyn_character_place(&def);
+    msyn_plan_options po = msyn_default_plan_options();
+    po.sim = &s, po.refine_ms = 1000, po.max_rollouts = 4;
+    const double T[2][3] = {{2 + 2.0, -1 + 1.75, 0.3}, {2 - 8, -1, 0}}; // inside; far outside
+    for (int i = 0; i < 2; i++) {
+        msyn_planned_throw p;
+        double L[3];
+        assert_int_equal(msyn_throw_plan(&a1, &pl, T[i], &po, &p, err, sizeof err), 0);
+        assert_int_equal(msyn_character_throw_plan(&def, &a1, &p, T[i], L, NULL, err, sizeof err), 0);
+        double off = sqrt(pow(L[0] - p.predicted_landing[0], 2) + pow(L[1] - p.predicted_landing[1], 2) +
+                          pow(L[2] - p.predicted_landing[2], 2));
+        double miss = sqrt(pow(L[0] - T[i][0], 2) + pow(L[1] - T[i][1], 2) + pow(L[2] - T[i][2], 2));
+        print_message("target %d: reachable %d, %d rollouts; lands %.4f m from the prediction, %.3f "
+                      "m from the target\n", i, p.reachable, p.rollouts, off, miss);
+        assert_true(p.refined && p.rollouts >= 1 && off < 0.01);
+        assert_int_equal(p.reachable, i == 0);
+        if (i == 0)
+            assert_true(miss < 0.01);
+    }
+    msyn_skel_throw_free(&s);
+    msyn_throw_atlas_free(&a1);
+    msyn_throw_atlas_free(&a2);
+}
+
+int main(void)
+{
+    msyn_ode_init();
+    const struct CMUnitTest tests[] = {cmocka_unit_test(interpolation_hand_points),
+                                       cmocka_unit_test(plan_geometry),
+                                       cmocka_unit_test(json_round_trip_and_refusals),
+                                       cmocka_unit_test(twin_atlas)};
+    int rc = cmocka_run_group_tests(tests, test_dir_setup, test_dir_teardown);
+    msyn_ode_close();
+    return rc;
+}
