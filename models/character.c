@@ -398,8 +398,8 @@ static int exec_world_make(exec_world *w, const msyn_character_def *def, const d
     double up_p = u[0] * def->position[0] + u[1] * def->position[1] + u[2] * def->position[2];
     dCreatePlane(w->space, u[0], u[1], u[2], up_p);
     double h = u[0] * target[0] + u[1] * target[1] + u[2] * target[2] - up_p;
-    if (h > 1e-9) { // the platform: 3 m square, from the ground to h
-        double size[3] = {3.0, 3.0, 3.0}, c[3];
+    if (h > 1e-9) { // the platform: 1 m square, from the ground to h
+        double size[3] = {1.0, 1.0, 1.0}, c[3];
         for (int k = 0; k < 3; k++) {
             if (fabs(u[k]) > 0.5)
                 size[k] = h;

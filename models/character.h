@@ -118,7 +118,7 @@ int msyn_character_def_set_plan(msyn_character_def *d, const msyn_throw_atlas *a
 /// Throw a planned throw with a character made from def (its motion and ball;
 /// world, space, heading, C and release set here) in a world of its own
 /// stepped with dWorldStep: a ground plane through the spawn point and, for a
-/// target above it, a 3 m square platform under the target whose top is at the
+/// target above it, a 1 m square platform under the target whose top is at the
 /// target's height. Steps until the ball lands (at most 10 s). landing (world)
 /// is where the released ball's underside crossed the target's height on its
 /// way down, from its state after each step (as the plan predicts it; the

@@ -474,6 +474,46 @@ static void build_up(size_t i, int worker, void *ctx)
         fit_one(b, s, b->ih, (int)i, &b->a->cell[(b->ih - 1) * b->a->nd + (int)i].shape);
 }
 
+// How far the plan interpolated at (d, h) lands beyond d, thrown as planned
+// (the interpolated release); 0 if it does not come down there.
+static double midway_error(const msyn_throw_atlas *a, msyn_skel_throw *s, double d, double h)
+{
+    msyn_throw_shape sh;
+    double psi, e, L[3], err = 0.0;
+    int reach, n_rows = 0;
+    if (msyn_throw_atlas_interpolate_raw(a, d, h, &sh, &psi, &e, &reach) || !reach)
+        return 0.0;
+    int cap = (int)ceil((sh.release + 0.01 - a->t0) / a->dt) + 16;
+    double *rows = malloc(sizeof(double) * 7 * (size_t)cap);
+    msyn_skel_throw_change c = msyn_throw_shape_change(a, &sh);
+    if (rows && !msyn_skel_throw_hold(s, &c, sh.release + 2 * a->dt, rows, cap, &n_rows))
+        for (int i = 0; i < n_rows; i++) // the ball leaves at the first step from the release
+            if (rows[7 * i] >= sh.release - 1e-9) {
+                if (!msyn_atlas_land_at(h, a->ball_radius, a->gravity, a->dt, rows + 7 * i + 1,
+                                        rows + 7 * i + 4, L))
+                    err = hypot(L[0] - a->spawn[0], L[1] - a->spawn[1]) - d;
+                break;
+            }
+    free(rows);
+    return err;
+}
+
+// Cell i's midway errors towards its next cells in d and in h.
+static void build_midway(size_t i, int worker, void *ctx)
+{
+    build_ctx *b = ctx;
+    msyn_throw_atlas *a = b->a;
+    msyn_skel_throw *s = worker_sim(b, worker);
+    msyn_atlas_cell *c = &a->cell[i];
+    int id = (int)i % a->nd, ih = (int)i / a->nd;
+    if (!s || !c->reachable)
+        return;
+    if (id + 1 < a->nd && a->cell[i + 1].reachable)
+        c->mid_d_error = midway_error(a, s, c->d + 0.5 * a->dstep, c->h);
+    if (ih + 1 < a->nh && a->cell[i + a->nd].reachable)
+        c->mid_h_error = midway_error(a, s, c->d, c->h + 0.5 * a->hstep);
+}
+
 int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_options *o,
                            msyn_throw_atlas *a, char *err, size_t n)
 {
@@ -507,6 +547,8 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
         msyn_pool_run(pool, 1, build_first_row, &b);
     for (b.ih = 1; !rc && b.ih < a->nh; b.ih++)
         msyn_pool_run(pool, (size_t)a->nd, build_up, &b);
+    if (!rc)
+        msyn_pool_run(pool, (size_t)(a->nd * a->nh), build_midway, &b);
     msyn_pool_destroy(pool);
     for (int w = 0; b.sim && w < T; w++) {
         if (!rc && b.rc[w])

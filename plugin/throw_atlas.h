@@ -18,6 +18,12 @@
 // Cells no such throw reaches within reach_radius are marked unreachable with
 // their best error (this version has no burst fallback: no cell is bursts).
 //
+// The build then throws the plan interpolated halfway between neighbouring
+// reachable cells and stores how far it lands beyond its target; the plan
+// asks the interpolation for the distance d - delta, delta those midway
+// errors interpolated with the bump 4 u (1 - u) (0 at the cells, 1 halfway):
+// the curvature bilinear interpolation misses, corrected to first order.
+//
 // The plan interpolates bilinearly in (d, h) over the reachable corners of the
 // grid cell holding the target (weights of unreachable corners dropped, the
 // rest renormalised; outside the grid or with no reachable corner, the nearest
@@ -71,6 +77,9 @@ typedef struct msyn_atlas_cell {
     double release_pos[3], release_vel[3];
     double release_speed, release_angle_deg; ///< m/s; degrees above horizontal (>= 0)
     double correlation;         ///< Pearson's r of C(t) with the recorded C(t), all samples and synergies
+    /// m: how far the plan interpolated halfway to the next cell in d (in h)
+    /// lands beyond its target, thrown as planned (0: no reachable neighbour)
+    double mid_d_error, mid_h_error;
     int rollouts;               ///< simulated for the fit
     double seconds;             ///< the fit's wall time (not in the file: it would differ run to run)
 } msyn_atlas_cell;

@@ -37,6 +37,8 @@ static json_object *cell_json(const msyn_throw_atlas *a, const msyn_atlas_cell *
     json_object_object_add(o, "release_speed_mps", json_object_new_double(c->release_speed));
     json_object_object_add(o, "release_angle_deg", json_object_new_double(c->release_angle_deg));
     json_object_object_add(o, "c_correlation", json_object_new_double(c->correlation));
+    json_object_object_add(o, "mid_d_error_m", json_object_new_double(c->mid_d_error));
+    json_object_object_add(o, "mid_h_error_m", json_object_new_double(c->mid_h_error));
     json_object_object_add(o, "rollouts", json_object_new_int(c->rollouts));
     return o;
 }
@@ -177,6 +179,8 @@ static void read_cell(reader *r, json_object *o, const msyn_throw_atlas *a, int 
     c->release_speed = number(r, o, where, "release_speed_mps");
     c->release_angle_deg = number(r, o, where, "release_angle_deg");
     c->correlation = number(r, o, where, "c_correlation");
+    c->mid_d_error = number(r, o, where, "mid_d_error_m");
+    c->mid_h_error = number(r, o, where, "mid_h_error_m");
     c->rollouts = integer(r, o, where, "rollouts");
     if (!r->rc && !(c->shape.pace > 0))
         r->rc = msyn_fail(r->err, r->n, MSYN_EINVAL, "%s: %space %g must be > 0", r->path, where,

@@ -26,4 +26,9 @@ msyn_release_pick msyn_atlas_pick_release(const msyn_throw_atlas *a, const doubl
                                           double hi_t, double ls, double w_release,
                                           double release_scale, double release_ref);
 
+/// msyn_throw_atlas_interpolate without the midway correction.
+int msyn_throw_atlas_interpolate_raw(const msyn_throw_atlas *a, double d, double h,
+                                     msyn_throw_shape *sh, double *bearing, double *dist_error,
+                                     int *reachable);
+
 #endif

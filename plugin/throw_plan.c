@@ -29,9 +29,9 @@ static void blend_add(blend *b, const msyn_throw_atlas *a, const msyn_atlas_cell
     b->err += w * (hypot(c->landing[0], c->landing[1]) - c->d);
 }
 
-int msyn_throw_atlas_interpolate(const msyn_throw_atlas *a, double d, double h,
-                                 msyn_throw_shape *sh, double *bearing, double *dist_error,
-                                 int *reachable)
+int msyn_throw_atlas_interpolate_raw(const msyn_throw_atlas *a, double d, double h,
+                                     msyn_throw_shape *sh, double *bearing, double *dist_error,
+                                     int *reachable)
 {
     if (!isfinite(d) || !isfinite(h))
         return MSYN_EINVAL;
@@ -80,6 +80,41 @@ int msyn_throw_atlas_interpolate(const msyn_throw_atlas *a, double d, double h,
     *dist_error = b.err / b.w;
     *reachable = in_grid && all;
     return 0;
+}
+
+// The midway errors at (d, h): each bump-weighted, blended bilinearly along
+// the other axis (0 outside the grid).
+static double midway(const msyn_throw_atlas *a, double d, double h)
+{
+    double fd = (d - a->d0) / a->dstep, fh = (h - a->h0) / a->hstep;
+    if (!(fd >= 0 && fd <= a->nd - 1 && fh >= 0 && fh <= a->nh - 1))
+        return 0.0;
+    int i0 = a->nd > 1 ? (int)fmin(floor(fd), a->nd - 2) : 0;
+    int k0 = a->nh > 1 ? (int)fmin(floor(fh), a->nh - 2) : 0;
+    double u = fd - i0, v = fh - k0;
+    const msyn_atlas_cell *c = &a->cell[k0 * a->nd + i0];
+    double md = c->mid_d_error, mh = c->mid_h_error;
+    if (a->nh > 1)
+        md = (1 - v) * md + v * c[a->nd].mid_d_error;
+    if (a->nd > 1)
+        mh = (1 - u) * mh + u * c[1].mid_h_error;
+    return (a->nd > 1 ? 4 * u * (1 - u) * md : 0.0) + (a->nh > 1 ? 4 * v * (1 - v) * mh : 0.0);
+}
+
+int msyn_throw_atlas_interpolate(const msyn_throw_atlas *a, double d, double h,
+                                 msyn_throw_shape *sh, double *bearing, double *dist_error,
+                                 int *reachable)
+{
+    int rc = msyn_throw_atlas_interpolate_raw(a, d, h, sh, bearing, dist_error, reachable);
+    double delta = rc ? 0.0 : midway(a, d, h);
+    if (delta != 0.0) { // ask for the distance that lands at d
+        int r2;
+        double q = d - delta;
+        rc = msyn_throw_atlas_interpolate_raw(a, q, h, sh, bearing, dist_error, &r2);
+        if (!rc)
+            *dist_error = (q + delta + *dist_error) - d;
+    }
+    return rc;
 }
 
 void msyn_throw_plan_coeffs(const msyn_throw_atlas *a, const msyn_planned_throw *p, double *C)

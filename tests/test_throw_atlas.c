@@ -74,6 +74,16 @@ static void interpolation_hand_points(void **st)
     assert_true(fabs(sh.gain[0] - 14.0) < 1e-12 && reach == 1);
     assert_int_equal(msyn_throw_atlas_interpolate(&a, 9.0, 0.2, &sh, &psi, &e, &reach), 0);
     assert_true(fabs(sh.gain[0] - 4.0) < 1e-12 && reach == 0); // (4, 0)
+    // the midway correction: 4 u (1 - u) times the midway errors, blended along the other axis
+    a.cell[1 * 3 + 1].reachable = 1;
+    a.cell[0].mid_d_error = 0.1, a.cell[3].mid_d_error = 0.3; // (2 -> 3 m at h 0 and 1)
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), 0);
+    double delta = 1.0 * (0.75 * 0.1 + 0.25 * 0.3); // u = 0.5: the bump is 1
+    assert_true(fabs(sh.gain[0] - (2.5 - delta + 2.5)) < 1e-12); // asked for d - delta
+    a.cell[0].mid_h_error = 0.2;                                  // (h 0 -> 1 at 2 m)
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), 0);
+    delta += 4 * 0.25 * 0.75 * (0.5 * 0.2 + 0.5 * 0.0);
+    assert_true(fabs(sh.gain[0] - (2.5 - delta + 2.5)) < 1e-12);
     for (int i = 0; i < 6; i++)
         a.cell[i].reachable = 0;
     assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), MSYN_EINVAL);

@@ -97,6 +97,7 @@ int main(int argc, char **argv)
     bench_pipeline();
     bench_throw();
     bench_character();
+    bench_atlas();
     if (json) {
         // Written beside the final name, then renamed: a reader never sees half a file.
         char tmp[4096];
