@@ -17,7 +17,7 @@
 
 #include "character.h"
 #include "ode_world.h"
-#include "test_dir.h"
+#include "test_cli.h"
 #include "throw_atlas.h"
 #include "twin_throw.h"
 
@@ -268,14 +268,52 @@ static void twin_atlas(void **st)
     msyn_throw_atlas_free(&a2);
 }
 
+// The CLI: bad atlases and options exit 2 naming file and field; the bundled
+// atlas plans and throws, its report has every per-target field.
+static void command_line(void **st)
+{
+    (void)st;
+    msyn_throw_atlas a;
+    synthetic(&a);
+    char path[300], bad[300], err[512];
+    snprintf(path, sizeof path, "%s/other.json", test_dir);
+    snprintf(bad, sizeof bad, "%s/v2.json", test_dir);
+    assert_int_equal(msyn_throw_atlas_write(path, &a, err, sizeof err), 0);
+    rewrite(path, bad, "\"version\": 1", "\"version\": 2", 0);
+    assert_int_equal(test_cli_run("throw --atlas $D/v2.json --target 3,0,0 --out $D/t"), 2);
+    assert_true(test_cli_stderr_has("v2.json: version 2"));
+    assert_int_equal(test_cli_run("throw --atlas $D/other.json --target 3,0,0 --out $D/t"), 2);
+    assert_true(test_cli_stderr_has("other.json: model_fingerprint"));
+    assert_int_equal(test_cli_run("atlas --plot $D/v2.json"), 2);
+    assert_int_equal(test_cli_run("atlas --distances 3:2:0.5 --out $D/x.json"), 2);
+    assert_int_equal(test_cli_run("throw --target 3,0 --out $D/t"), 2);
+    assert_int_equal(test_cli_run("throw --target 3,0,0 --target-distance 4 --out $D/t"), 2);
+    assert_int_equal(test_cli_run("throw --target 3,1,0.3 --target 20,0,0 --refine-ms 50 "
+                                  "--out $D/t"), 0);
+    char rep[400], buf[1 << 14] = "";
+    snprintf(rep, sizeof rep, "%s/t/report.json", test_dir);
+    FILE *f = fopen(rep, "r");
+    assert_non_null(f);
+    buf[fread(buf, 1, sizeof buf - 1, f)] = 0;
+    fclose(f);
+    const char *fields[] = {"landing_error_m", "predicted_landing", "plan_us", "refine_ms",
+                            "rollouts", "reachable"};
+    for (size_t i = 0; i < sizeof fields / sizeof *fields; i++)
+        assert_non_null(strstr(buf, fields[i]));
+    assert_non_null(strstr(buf, "\"reachable\": false")); // the 20 m target
+    assert_int_equal(test_cli_run("atlas --plot $D/other.json --out $D/other.png"), 0);
+    msyn_throw_atlas_free(&a);
+}
+
 int main(void)
 {
     msyn_ode_init();
     const struct CMUnitTest tests[] = {cmocka_unit_test(interpolation_hand_points),
                                        cmocka_unit_test(plan_geometry),
                                        cmocka_unit_test(json_round_trip_and_refusals),
-                                       cmocka_unit_test(twin_atlas)};
-    int rc = cmocka_run_group_tests(tests, test_dir_setup, test_dir_teardown);
+                                       cmocka_unit_test(twin_atlas),
+                                       cmocka_unit_test(command_line)};
+    int rc = cmocka_run_group_tests(tests, test_cli_setup, test_dir_teardown);
     msyn_ode_close();
     return rc;
 }
