@@ -226,6 +226,14 @@ int msyn_throw_atlas_interpolate(const msyn_throw_atlas *a, double d, double h,
                                  msyn_throw_shape *sh, double *bearing, double *dist_error,
                                  int *reachable);
 
+/// A task-space goal (Cruz Ruiz et al. 2015): the reachable cell whose release
+/// is nearest release speed (m/s) and angle (degrees above horizontal), in
+/// (speed / 1 m/s)^2 + (angle / 10 deg)^2, into *d, *h (the target in the
+/// thrower's terms to plan for) and its index into *cell (may be NULL). 0, or
+/// MSYN_EINVAL (non-finite goal, no reachable cell).
+int msyn_throw_atlas_release_goal(const msyn_throw_atlas *a, double speed, double angle_deg,
+                                  double *d, double *h, int *cell);
+
 MSYN_END_DECLS
 
 #endif

@@ -260,3 +260,24 @@ int msyn_throw_plan(const msyn_throw_atlas *a, const msyn_thrower_place *place,
         return 0;
     return refine(a, &m, o, p, err, n);
 }
+
+int msyn_throw_atlas_release_goal(const msyn_throw_atlas *a, double speed, double angle_deg,
+                                  double *d, double *h, int *cell)
+{
+    if (!isfinite(speed) || !isfinite(angle_deg))
+        return MSYN_EINVAL;
+    int best = -1;
+    double bd = INFINITY;
+    for (int i = 0; i < a->nd * a->nh; i++) {
+        const msyn_atlas_cell *c = &a->cell[i];
+        double r = pow(c->release_speed - speed, 2) + pow((c->release_angle_deg - angle_deg) / 10, 2);
+        if (c->reachable && r < bd)
+            bd = r, best = i;
+    }
+    if (best < 0)
+        return MSYN_EINVAL;
+    *d = a->cell[best].d, *h = a->cell[best].h;
+    if (cell)
+        *cell = best;
+    return 0;
+}

@@ -121,6 +121,18 @@ static void plan_geometry(void **st)
         assert_true(fabs(C[2 * k + 1] - 0.1 * (2 * k + 1)) < 1e-12);
         assert_true(C[2 * k] >= 0 && C[2 * k] <= 1);
     }
+    // a task-space goal: the reachable cell of the nearest release (speed, angle)
+    a.cell[4].release_speed = 6.0, a.cell[4].release_angle_deg = 30;  // (3 m, 1 m)
+    a.cell[2].release_speed = 6.5, a.cell[2].release_angle_deg = 20;  // (4 m, 0 m)
+    double gd, gh;
+    int gc;
+    assert_int_equal(msyn_throw_atlas_release_goal(&a, 6.2, 27, &gd, &gh, &gc), 0);
+    assert_true(gc == 4 && gd == 3.0 && gh == 1.0); // 0.04 + 0.09 against 0.09 + 0.49
+    assert_int_equal(msyn_throw_atlas_release_goal(&a, 6.4, 21, &gd, &gh, &gc), 0);
+    assert_true(gc == 2 && gd == 4.0 && gh == 0.0);
+    a.cell[2].reachable = 0;
+    assert_int_equal(msyn_throw_atlas_release_goal(&a, 6.4, 21, &gd, &gh, &gc), 0);
+    assert_int_equal(gc, 4);
     double bad[3] = {NAN, 0, 0};
     assert_int_equal(msyn_throw_plan(&a, &pl, bad, NULL, &p, err, sizeof err), MSYN_EINVAL);
     msyn_throw_atlas_free(&a);
