@@ -162,14 +162,14 @@ static int build(atlas_run *r)
     return rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : rc ? MSYN_EXIT_INTERNAL : MSYN_EXIT_OK;
 }
 
-// One cell of the plot: green reachable (darker the larger the error), grey
+// One cell of the plot: green reachable (paler the larger the error), red
 // unreachable, "B" on burst cells, the error in cm.
 static void draw_cell(cairo_t *cr, const msyn_atlas_cell *c, double x, double y, double w, double h,
                       double reach)
 {
     double e = fmin(c->error / reach, 1.0);
     if (c->reachable)
-        cairo_set_source_rgb(cr, 0.55 + 0.4 * (1 - e), 0.85, 0.55 + 0.4 * (1 - e));
+        cairo_set_source_rgb(cr, 0.55 + 0.35 * e, 0.85, 0.55 + 0.35 * e); // paler the larger the error
     else
         cairo_set_source_rgb(cr, 0.8, 0.55, 0.5);
     cairo_rectangle(cr, x + 1, y + 1, w - 2, h - 2);
@@ -221,7 +221,7 @@ static int plot(const char *in, const char *out)
     }
     cairo_move_to(cr, left, top + a.nh * ch + 36);
     cairo_show_text(cr, "target distance d (m); cells: landing error (cm), green reachable "
-                        "(<= 10 cm), red not, B bursts");
+                        "(<= 10 cm, paler the larger), red not (-: none came down), B bursts");
     int reach = msyn_throw_atlas_summary(&a, NULL, NULL);
     snprintf(label, sizeof label, "throw atlas: %d of %d cells reachable", reach, a.nd * a.nh);
     cairo_move_to(cr, left, 30), cairo_show_text(cr, label);
