@@ -371,7 +371,7 @@ int msyn_character_def_set_plan(msyn_character_def *d, const msyn_throw_atlas *a
     return 0;
 }
 
-// The execution's world: ground through the spawn point, the platform, contacts.
+// The execution's world: a ground plane through the spawn point.
 typedef struct exec_world {
     dWorldID world;
     dThreadingImplementationID threading;
@@ -385,8 +385,7 @@ static void exec_free(exec_world *w)
     msyn_world_destroy(w->world, w->threading);
 }
 
-static int exec_world_make(exec_world *w, const msyn_character_def *def, const double *target,
-                           char *err, size_t n)
+static int exec_world_make(exec_world *w, const msyn_character_def *def, char *err, size_t n)
 {
     memset(w, 0, sizeof *w);
     const double *u = def->up;
@@ -397,17 +396,6 @@ static int exec_world_make(exec_world *w, const msyn_character_def *def, const d
     w->space = dHashSpaceCreate(0);
     double up_p = u[0] * def->position[0] + u[1] * def->position[1] + u[2] * def->position[2];
     dCreatePlane(w->space, u[0], u[1], u[2], up_p);
-    double h = u[0] * target[0] + u[1] * target[1] + u[2] * target[2] - up_p;
-    if (h > 1e-9) { // the platform: 1 m square, from the ground to h
-        double size[3] = {1.0, 1.0, 1.0}, c[3];
-        for (int k = 0; k < 3; k++) {
-            if (fabs(u[k]) > 0.5)
-                size[k] = h;
-            c[k] = target[k] - 0.5 * h * u[k];
-        }
-        dGeomID box = dCreateBox(w->space, size[0], size[1], size[2]);
-        dGeomSetPosition(box, c[0], c[1], c[2]);
-    }
     return 0;
 }
 
@@ -447,7 +435,7 @@ int msyn_character_throw_plan(const msyn_character_def *def, const msyn_throw_at
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     exec_world w;
     msyn_character_def d = *def;
-    int rc = exec_world_make(&w, def, target, err, n);
+    int rc = exec_world_make(&w, def, err, n);
     if (!rc)
         rc = msyn_character_def_set_plan(&d, a, p, C, err, n);
     msyn_character *c = NULL;
@@ -470,11 +458,11 @@ int msyn_character_throw_plan(const msyn_character_def *def, const msyn_throw_at
             rc = msyn_character_after_step(c, err, n);
         }
     }
+    if (c && report) // also when it never came down there: where the ball went
+        *report = c->ball.report;
     if (!rc && !crossed)
         rc = msyn_fail(err, n, MSYN_EDIVERGED, "character: the planned throw's ball never came "
                        "down to the target's height");
-    if (!rc && report)
-        *report = c->ball.report;
     msyn_character_destroy(c);
     exec_free(&w);
     free(C);

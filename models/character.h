@@ -117,14 +117,13 @@ int msyn_character_def_set_plan(msyn_character_def *d, const msyn_throw_atlas *a
                                 const msyn_planned_throw *p, double *C, char *err, size_t err_len);
 /// Throw a planned throw with a character made from def (its motion and ball;
 /// world, space, heading, C and release set here) in a world of its own
-/// stepped with dWorldStep: a ground plane through the spawn point and, for a
-/// target above it, a 1 m square platform under the target whose top is at the
-/// target's height. Steps until the ball lands (at most 10 s). landing (world)
-/// is where the released ball's underside crossed the target's height on its
-/// way down, from its state after each step (as the plan predicts it; the
-/// ball's own landing point, *report's, is measured at the contact point,
-/// which sits inside the platform by the contact's depth). 0, or a code with a
-/// message (MSYN_EDIVERGED: it never got there).
+/// stepped with dWorldStep, with a ground plane through the spawn point; the
+/// target is a point in the air (a platform there would be hit first by a
+/// ball coming at it low). Steps until the ball lands (at most 10 s). landing
+/// (world) is where the released ball's underside came down through the
+/// target's height, from its state after each step (as the plan predicts
+/// it). 0, or a code with a message (MSYN_EDIVERGED: it never came down
+/// there; *report then says where the ball went).
 int msyn_character_throw_plan(const msyn_character_def *def, const msyn_throw_atlas *a,
                               const msyn_planned_throw *p, const double target[3],
                               double landing[3], msyn_ball_report *report, char *err,

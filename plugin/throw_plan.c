@@ -211,8 +211,10 @@ static int refine(const msyn_throw_atlas *a, const aim *m, const msyn_plan_optio
                                                        sh.release - o->release_adjust,
                                                        sh.release + o->release_adjust + 0.5 * a->dt,
                                                        0.01, 1e-4, 0.01, sh.release);
-        if (pk.row < 0)
-            break;
+        if (pk.row < 0) { // nothing comes down at h: ask the atlas for a longer throw
+            q += 0.5 * a->dstep;
+            continue;
+        }
         double Lx = pk.L[0] - a->spawn[0], Ly = pk.L[1] - a->spawn[1], r = hypot(Lx, Ly);
         if (pk.error < best) {
             best = pk.error;

@@ -63,7 +63,7 @@ static void random_targets(void **st)
     msyn_character_def def = msyn_default_character_def();
     msyn_character_def_set_throw(&def, &s);
     static double e0[TARGETS], e1[TARGETS], off[TARGETS], us[TARGETS], ms[TARGETS];
-    int hit0 = 0, hit1 = 0, close = 0, n = 0, rollouts = 0;
+    int hit0 = 0, hit1 = 0, close = 0, n = 0, rollouts = 0, misses_low = 0;
     uint64_t seed = 15;
     double d1 = a.d0 + (a.nd - 1) * a.dstep, h1 = a.h0 + (a.nh - 1) * a.hstep;
     while (n < TARGETS) {
@@ -79,22 +79,33 @@ static void random_targets(void **st)
         msyn_planned_throw p;
         msyn_plan_options po = msyn_default_plan_options();
         assert_int_equal(msyn_throw_plan(&a, &pl, T, &po, &p, err, sizeof err), 0);
-        assert_int_equal(msyn_character_throw_plan(&def, &a, &p, T, L, NULL, err, sizeof err), 0);
+        msyn_ball_report rep;
+        int rc = msyn_character_throw_plan(&def, &a, &p, T, L, &rep, err, sizeof err);
+        if (rc == MSYN_EDIVERGED) { // it never came down to the target's height: a miss
+            memcpy(L, rep.landing_point_world, sizeof L);
+            misses_low++;
+        } else
+            assert_int_equal(rc, 0);
         us[n] = p.plan_us, e0[n] = dist(L, T), hit0 += e0[n] <= 0.1;
         po.sim = &s, po.refine_ms = 50;
         assert_int_equal(msyn_throw_plan(&a, &pl, T, &po, &p, err, sizeof err), 0);
-        int rc = msyn_character_throw_plan(&def, &a, &p, T, L, NULL, err, sizeof err);
-        if (rc)
-            print_message("d %.2f h %.2f: %s\n", d, h, err);
-        assert_int_equal(rc, 0);
+        rc = msyn_character_throw_plan(&def, &a, &p, T, L, &rep, err, sizeof err);
+        if (rc == MSYN_EDIVERGED) { // never came down to the target's height: a miss
+            memcpy(L, rep.landing_point_world, sizeof L);
+            print_message("refined plan %d (d %.2f m, h %.2f m, refined %d): %s\n", n, d, h,
+                          p.refined, err);
+        } else
+            assert_int_equal(rc, 0);
         ms[n] = p.refine_ms, e1[n] = dist(L, T), hit1 += e1[n] <= 0.1, rollouts += p.rollouts;
-        off[n] = dist(L, p.predicted_landing), close += off[n] <= 0.01;
+        off[n] = rc ? INFINITY : dist(L, p.predicted_landing), close += off[n] <= 0.01;
         n++;
     }
     print_message("%d targets in the reachable region (seed 15): %.1f%% within 10 cm without "
                   "refinement, %.1f%% with (50 ms, %.2f rollouts on average); %.1f%% of the "
                   "refined throws land within 1 cm of the plan's prediction\n", n, 100.0 * hit0 / n,
                   100.0 * hit1 / n, (double)rollouts / n, 100.0 * close / n);
+    print_message("%d unrefined throws never came down to their target's height (their error: "
+                  "from where the ball landed)\n", misses_low);
     spread("landing error, no refinement", e0, n, 100, "cm");
     spread("landing error, refined", e1, n, 100, "cm");
     spread("refined: landing - prediction", off, n, 100, "cm");

@@ -1,7 +1,7 @@
 // A game's own world with msyn characters in it, as a game would write it:
 // y up, a ground plane of its own, four muscle-driven characters at different
-// places, each throwing at a target of its own, a 1 m platform that jumps to a
-// new random point every second. Whenever a character is free (its last ball
+// places, each throwing at a target of its own, marked by a 1 m box (balls
+// pass through it), that jumps to a new random point every second. Whenever a character is free (its last ball
 // down, its motion over), the game plans a throw at where its target is now
 // from the bundled throw atlas (msyn_throw_plan: interpolation, then a
 // refinement of at most 20 ms), and spawns the character again facing it
@@ -47,7 +47,7 @@ typedef struct game {
 } game;
 
 // The game's contacts: the library's pairs first, then its own (none here
-// but the ground and platforms, which the library's balls handle).
+// but the ground, which the library's balls handle; the markers collide with nothing).
 static void near(void *data, dGeomID a, dGeomID b)
 {
     game *g = data;
@@ -72,7 +72,7 @@ static double uniform(uint64_t *s)
 }
 
 // A new random target for character c inside the atlas's reachable region:
-// d, h drawn until the atlas says reachable, any bearing; its platform moved there.
+// d, h drawn until the atlas says reachable, any bearing; its marker moved there.
 static void move_target(game *g, int c, const msyn_throw_atlas *a, const double *spawn)
 {
     double d, h, psi, e;
@@ -219,7 +219,8 @@ static int setup(game *g, msyn_throw_atlas *a, msyn_skel_throw *sim, char *err, 
     g->contacts = dJointGroupCreate(0);
     g->ground = dCreatePlane(g->space, 0, 1, 0, 0);
     for (int c = 0; c < CHARACTERS; c++)
-        g->platform[c] = dCreateBox(g->space, 1, 0.01, 1);
+        g->platform[c] = dCreateBox(g->space, 1, 0.01, 1), // a marker: it collides with nothing
+        dGeomSetCategoryBits(g->platform[c], 0), dGeomSetCollideBits(g->platform[c], 0);
     g->seed = 2026;
     // the bundled atlas of the twin's throw, and the same throw for refinements
     if (msyn_data_path("throw_atlas.json", path, sizeof path, err, n) ||
