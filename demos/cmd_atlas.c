@@ -111,8 +111,12 @@ static int make_throw(void *ctx, msyn_skel_throw *s, char *err, size_t n)
 static void progress(void *ctx, int done, int total, const msyn_atlas_cell *c)
 {
     (void)ctx;
-    fprintf(stderr, "\ratlas: %d/%d cells (last d %.1f m, h %.1f m: %s %.1f cm)   ", done, total,
-            c->d, c->h, c->reachable ? "reached" : "missed", 100 * fmin(c->error, 999.9));
+    if (c->error < 100) // m; a cell no throw came down on has 1e9
+        fprintf(stderr, "\ratlas: %d/%d cells (last d %.1f m, h %.1f m: %s %.1f cm)      ", done,
+                total, c->d, c->h, c->reachable ? "reached" : "missed", 100 * c->error);
+    else
+        fprintf(stderr, "\ratlas: %d/%d cells (last d %.1f m, h %.1f m: nothing came down)", done,
+                total, c->d, c->h);
 }
 
 // The built atlas's figures on stdout.
