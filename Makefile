@@ -61,7 +61,7 @@ BENCH_SRC:= $(wildcard tests/bench/*.c)
 HEADERS  := $(wildcard core/*.h plugin/*.h models/*.h)
 # The installed API: every library header but the CLI's file helpers, which
 # stay internal (not installed, hidden in libmsyn.so). models/msyn.h includes all.
-INTERNAL_HEADERS := core/atomic_write.h core/csv_table.h core/text_file.h plugin/json_file.h
+INTERNAL_HEADERS := core/atomic_write.h core/csv_table.h core/text_file.h plugin/json_file.h plugin/throw_atlas_internal.h
 PUBLIC_HEADERS := $(filter-out $(INTERNAL_HEADERS),$(HEADERS))
 
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
@@ -153,8 +153,9 @@ NODE_DIR := $(abspath $(BUILD))/node
 
 test: $(TESTS) $(BUILD)/msyn $(INSTALLED) $(if $(BROWSER_TEST),$(NODE_DIR)/installed)
 	@MSYN=$(BUILD)/msyn STAGE_BIN=$(STAGE)$(PREFIX)/bin NODE_DIR=$(NODE_DIR) \
-	  VIEW_OUT=$(abspath $(BUILD))/view_test sh tests/run.sh $(TESTS) $(INSTALLED) \
-	  tests/installed/cli_elsewhere.sh $(BROWSER_TEST)
+	  GAME=$(BUILD)/installed/game VIEW_OUT=$(abspath $(BUILD))/view_test \
+	  sh tests/run.sh $(TESTS) $(INSTALLED) tests/installed/cli_elsewhere.sh \
+	  tests/installed/game_quickstep.sh $(BROWSER_TEST)
 
 # gltf-validator and puppeteer-core as the committed lock file pins them.
 $(NODE_DIR)/installed: tests/browser/package.json tests/browser/package-lock.json
@@ -176,9 +177,11 @@ $(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@echo "  LD      $@"
 	@$(CC) $(LDFLAGS) -o $@ $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
 
-# The bundled recorded twin (seed 1), regenerated bit-identically.
+# The bundled recorded twin (seed 1) and the throw atlas of its throw,
+# regenerated bit-identically (the atlas is the same for any thread count).
 data: $(BUILD)/msyn
 	$(BUILD)/msyn twin --seed 1 --out models/data/twin
+	$(BUILD)/msyn atlas --from-twin --threads 2 --out models/data/throw_atlas.json
 
 bench: $(BENCH)
 	$(BENCH) --json $(BUILD)/bench.json --cflags "$(OPT) $(SANFLAGS)"

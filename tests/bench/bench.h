@@ -19,5 +19,6 @@ void bench_pipeline(void);
 void bench_throw(void);
 void bench_character(void);
 void bench_gltf(void);
+void bench_atlas(void);
 
 #endif
