@@ -61,7 +61,8 @@ BENCH_SRC:= $(wildcard tests/bench/*.c)
 HEADERS  := $(wildcard core/*.h plugin/*.h models/*.h)
 # The installed API: every library header but the CLI's file helpers, which
 # stay internal (not installed, hidden in libmsyn.so). models/msyn.h includes all.
-INTERNAL_HEADERS := core/atomic_write.h core/csv_table.h core/text_file.h plugin/json_file.h
+INTERNAL_HEADERS := core/atomic_write.h core/csv_table.h core/text_file.h plugin/json_file.h \
+                    plugin/file_bundle.h
 PUBLIC_HEADERS := $(filter-out $(INTERNAL_HEADERS),$(HEADERS))
 
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)

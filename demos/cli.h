@@ -20,6 +20,7 @@ int msyn_cmd_twin(int argc, char **argv);
 int msyn_cmd_pipeline(int argc, char **argv);
 int msyn_cmd_scene(int argc, char **argv);
 int msyn_cmd_throw(int argc, char **argv);
+int msyn_cmd_batch(int argc, char **argv);
 
 /// Parse a finite double option value; on error print "msyn NAME: --OPT: ..." and return -1.
 int msyn_cli_double(const char *cmd, const char *opt, const char *text, double *out);

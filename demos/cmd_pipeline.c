@@ -13,7 +13,7 @@ static void help(FILE *fp)
             "                     --synergies W.csv --coeffs C.csv) [--kinematics K.csv | --bvh F.bvh]\n"
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
             "                     [--params P.json] [--synergy-count N] [--hold-arm] [--dt S]\n"
-            "                     [--dof-weights balanced|equal] [--passes N]\n"
+            "                     [--dof-weights balanced|equal] [--passes N] [--threads N]\n"
             "                     --out DIR [--report FILE.json]\n\n"
             "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
             "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
@@ -52,6 +52,9 @@ static void help(FILE *fp)
             "                      only if the whole throw tracks better, and the next is tried\n"
             "                      only if it tracked at least 10%% better (weighted squared error)\n"
             "  --params P.json     initial muscle parameters (default: the six defaults)\n"
+            "  --threads N         threads for the adaptation's independent rollouts (the\n"
+            "                      Levenberg-Marquardt Jacobian's columns; default: the number of\n"
+            "                      cores); the results are the same bytes for any N\n"
             "  --dt S              simulation step (default 0.002 s; must divide the target's period)\n"
             "  --out DIR           report.json, trajectories.csv, C_init.csv, C_adapted.csv, W.csv,\n"
             "                      params_calibrated.json, angles_<stage>.png, coefficients.png,\n"
@@ -59,12 +62,13 @@ static void help(FILE *fp)
             "  --report FILE.json  the report elsewhere\n");
 }
 
-enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES };
+enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES, O_THREADS };
 
 // Options set after all are read: --dof-weights and --passes override what --adapt set.
 typedef struct late_options {
     const char *weights;
     int passes;
+    int threads; // 0: the number of cores
 } late_options;
 
 // The options that take a number or a name; 0 or an exit status.
@@ -93,6 +97,11 @@ static int parse_value(msyn_job *job, late_options *late, int c, const char *arg
         if (msyn_cli_int("pipeline", "passes", arg, 1, MSYN_PIPELINE_MAX_PASSES, &v))
             return MSYN_EXIT_BAD_INPUT;
         late->passes = (int)v;
+        return 0;
+    case O_THREADS:
+        if (msyn_cli_int("pipeline", "threads", arg, 1, 1024, &v))
+            return MSYN_EXIT_BAD_INPUT;
+        late->threads = (int)v;
         return 0;
     case O_COUNT:
         if (msyn_cli_int("pipeline", "synergy-count", arg, 1, 32, &v))
@@ -131,7 +140,7 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         {"synergy-count", required_argument, 0, O_COUNT}, {"out", required_argument, 0, 'o'},
         {"report", required_argument, 0, 'r'},     {"hold-arm", no_argument, 0, O_HOLD},
         {"dt", required_argument, 0, O_DT},        {"dof-weights", required_argument, 0, O_WEIGHTS},
-        {"passes", required_argument, 0, O_PASSES},
+        {"passes", required_argument, 0, O_PASSES}, {"threads", required_argument, 0, O_THREADS},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
@@ -150,7 +159,7 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         case 'r': job->report = optarg; break;
         case O_HOLD: job->hold_arm = 1; break;
         case O_WEIGHTS: case 'f': case 'T': case O_DT: case O_PASSES: case O_COUNT: case 'm':
-        case O_ADAPT:
+        case O_ADAPT: case O_THREADS:
             status = parse_value(job, late, c, optarg);
             break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
@@ -201,5 +210,14 @@ int msyn_cmd_pipeline(int argc, char **argv)
         job.options.balance_dofs = !strcmp(late.weights, "balanced");
     if (late.passes)
         job.options.passes = late.passes;
-    return msyn_job_run(&job);
+    char err[256];
+    msyn_pool *pool = msyn_pool_create(late.threads, err, sizeof err);
+    if (!pool) {
+        fprintf(stderr, "msyn pipeline: %s\n", err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    job.options.pool = pool;
+    status = msyn_job_run(&job);
+    msyn_pool_destroy(pool);
+    return status;
 }

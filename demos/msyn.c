@@ -17,6 +17,7 @@ static const struct {
     {"pipeline", msyn_cmd_pipeline, "extract -> replay -> calibrate -> adapt on your target and EMG/synergies"},
     {"scene", msyn_cmd_scene, "muscle-driven arm striking a box stack and a pendulum, stability log"},
     {"throw", msyn_cmd_throw, "ball throw to a target distance by adapting C(t) and the release time"},
+    {"batch", msyn_cmd_batch, "many pipeline runs from a manifest, in parallel, with a summary"},
     {"twin", msyn_cmd_twin, "generate a recorded-twin data set with known truth"},
 };
 

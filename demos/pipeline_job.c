@@ -76,9 +76,17 @@ static void free_inputs(inputs *in)
     msyn_skeleton_destroy(in->sk);
 }
 
-static int bad(const msyn_job *job, const char *msg)
+// A failure's message: printed, and kept in job->error if the caller asked.
+static void say(const msyn_job *job, const char *msg)
 {
     fprintf(stderr, "msyn %s: %s\n", job->cmd, msg);
+    if (job->error && job->error_len)
+        snprintf(job->error, job->error_len, "%s", msg);
+}
+
+static int bad(const msyn_job *job, const char *msg)
+{
+    say(job, msg);
     return MSYN_EXIT_BAD_INPUT;
 }
 
@@ -378,7 +386,7 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
     }
     free(x);
     if (rc)
-        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+        say(job, err);
     return rc;
 }
 
@@ -451,7 +459,7 @@ static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipel
         rc = msyn_param_set_write(msyn_cli_path(path, sizeof path, job->out, "params_calibrated.json"),
                                   &res->calibrated, err, sizeof err);
     if (rc)
-        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+        say(job, err);
     return rc;
 }
 
@@ -527,7 +535,7 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     int rc = msyn_json_write_file(p, r, err, sizeof err);
     json_object_put(r);
     if (rc)
-        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+        say(job, err);
     return rc;
 }
 
@@ -587,7 +595,7 @@ static int load_inputs(const msyn_job *job, inputs *in)
         if (in->sk) // nothing is drawn or collided while replaying: pose only what the arm feels
             in->sk->lazy_kinematic = !in->sk->geom;
         if (!in->sk)
-            status = MSYN_EXIT_INTERNAL, fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+            status = MSYN_EXIT_INTERNAL, say(job, err);
         for (int j = 0; !status && j < 3; j++)
             in->flex[j] = msyn_skeleton_find_dof(in->sk, msyn_skeleton_flexion_dofs[j]);
     }
@@ -615,17 +623,17 @@ static int run_pipeline(const msyn_job *job, const inputs *in, msyn_pipeline_res
                                .dt = job->dt};
     memcpy(pin.flexion_dof, in->flex, sizeof in->flex);
     msyn_pipeline_options opt = job->options;
-    if (isatty(2)) {
+    if (isatty(2) && !job->quiet) {
         opt.calibrate.progress = calib_progress;
         opt.adapt.progress = adapt_progress;
     }
     int rc = msyn_pipeline_run(&pin, &opt, res, err, sizeof err);
-    if (isatty(2))
+    if (isatty(2) && !job->quiet)
         fprintf(stderr, "\r%78s\r", "");
     if (res->n_stages > 0 && (!job->quiet || rc))
         print_table(in, res, job);
     if (rc) {
-        fprintf(stderr, "msyn %s: %s\n", job->cmd, err);
+        say(job, err);
         status = rc == MSYN_EDIVERGED || rc == MSYN_EINVAL ? MSYN_EXIT_BAD_INPUT : MSYN_EXIT_INTERNAL;
     } else if (write_outputs(job, in, res) || write_report(job, in, res) || figures(job, in, res)) {
         status = MSYN_EXIT_INTERNAL;
@@ -642,7 +650,7 @@ int msyn_job_run(const msyn_job *job)
     msyn_pipeline_result *res = calloc(1, sizeof *res);
     int status = in && res ? load_inputs(job, in) : MSYN_EXIT_INTERNAL;
     if (!in || !res)
-        fprintf(stderr, "msyn %s: out of memory\n", job->cmd);
+        say(job, "out of memory");
     else if (!status)
         status = run_pipeline(job, in, res);
     if (res)

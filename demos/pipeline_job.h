@@ -23,7 +23,9 @@ typedef struct msyn_job {
     int n_synergies;         ///< 0: chosen by VAF 0.90
     int hold_arm;            ///< hold the right arm's non-flexion DOF at their first value
     double dt;               ///< simulation step (s), dividing the target's period
-    int quiet;               ///< print nothing on success (benchmarks)
+    int quiet;               ///< print nothing on success, no progress (benchmarks, batches)
+    char *error;             ///< if non-null: the failure's message (error_len bytes)
+    size_t error_len;
     msyn_pipeline_options options;
     const char *adapt_name;  ///< how adaptation was configured, for the report
 } msyn_job;

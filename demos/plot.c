@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <plplot.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,8 +83,8 @@ static void legend(const msyn_panel *p)
              text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, NULL, NULL, NULL, NULL);
 }
 
-int msyn_plot_lines(const char *path, int width, int height, const msyn_panel *panels,
-                    int n_panels, int cols, char *err, size_t n)
+static int plot_lines(const char *path, int width, int height, const msyn_panel *panels,
+                      int n_panels, int cols, char *err, size_t n)
 {
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
@@ -114,9 +115,9 @@ int msyn_plot_lines(const char *path, int width, int height, const msyn_panel *p
     return finish(tmp, path, err, n);
 }
 
-int msyn_plot_bars(const char *path, int width, int height, const char *title,
-                   const char *const *labels, int n_bars, const double *const *values,
-                   const char *const *group_titles, int n_groups, char *err, size_t n)
+static int plot_bars(const char *path, int width, int height, const char *title,
+                     const char *const *labels, int n_bars, const double *const *values,
+                     const char *const *group_titles, int n_groups, char *err, size_t n)
 {
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
@@ -148,4 +149,28 @@ int msyn_plot_bars(const char *path, int width, int height, const char *title,
         }
     }
     return finish(tmp, path, err, n);
+}
+
+// PLplot keeps one current stream for the process: a batch's jobs, figuring
+// on several threads at once, take turns.
+static pthread_mutex_t plplot_lock = PTHREAD_MUTEX_INITIALIZER;
+
+int msyn_plot_lines(const char *path, int width, int height, const msyn_panel *panels,
+                    int n_panels, int cols, char *err, size_t n)
+{
+    pthread_mutex_lock(&plplot_lock);
+    int rc = plot_lines(path, width, height, panels, n_panels, cols, err, n);
+    pthread_mutex_unlock(&plplot_lock);
+    return rc;
+}
+
+int msyn_plot_bars(const char *path, int width, int height, const char *title,
+                   const char *const *labels, int n_bars, const double *const *values,
+                   const char *const *group_titles, int n_groups, char *err, size_t n)
+{
+    pthread_mutex_lock(&plplot_lock);
+    int rc = plot_bars(path, width, height, title, labels, n_bars, values, group_titles,
+                       n_groups, err, n);
+    pthread_mutex_unlock(&plplot_lock);
+    return rc;
 }

@@ -132,6 +132,57 @@ static void box_qp(const double *H, const double *b, const double *lo, const dou
     }
 }
 
+// One forward-difference column of the Jacobian: the residuals at c + h e_j
+// (h = 1e-3, or -1e-3 at the box's top) on the worker's own rig, into col.
+typedef struct jacobian_job {
+    const interval *iv;
+    const double *c;
+    double *cols;   // N columns of residual_capacity
+    int *m, *evals; // per column: residual count (or -1), rollouts
+} jacobian_job;
+
+static double difference_step(double c) { return c + 1e-3 <= 1.0 ? 1e-3 : -1e-3; }
+
+static void jacobian_column(size_t j, int worker, void *ctx)
+{
+    const jacobian_job *job = ctx;
+    interval w = *job->iv;
+    if (w.opt->team) {
+        const msyn_rollout_worker *rw = &w.opt->team->worker[worker];
+        w.sim = rw->sim, w.model = rw->model, w.state = rw->state;
+    }
+    w.evals = 0;
+    int N = w.model->n_synergies;
+    double c_try[32];
+    memcpy(c_try, job->c, sizeof(double) * (size_t)N);
+    c_try[j] += difference_step(job->c[j]);
+    job->m[j] = residuals(&w, c_try, job->cols + j * (size_t)residual_capacity(w.opt, N));
+    job->evals[j] = w.evals;
+}
+
+// The Jacobian J (cap x N, column-major) of the m residuals r at c: with a
+// team, its columns at once; the columns are the same bytes either way.
+// -1 if a rollout beside c diverged (or left a different residual count);
+// the rollouts are counted up to that one, as run in order.
+static int jacobian(interval *iv, const double *c, int m, const double *r, double *J)
+{
+    int N = iv->model->n_synergies, cap = residual_capacity(iv->opt, N), ms[32], evals[32];
+    jacobian_job job = {.iv = iv, .c = c, .cols = J, .m = ms, .evals = evals};
+    msyn_pool_run(iv->opt->team ? iv->opt->team->pool : NULL, (size_t)N, jacobian_column, &job);
+    int rc = 0; // rollouts counted up to the first that failed, as if run in order
+    for (int j = 0; j < N && !rc; j++) {
+        iv->evals += evals[j];
+        if (ms[j] != m)
+            rc = -1;
+    }
+    for (int j = 0; j < N && !rc; j++) {
+        double h = difference_step(c[j]);
+        for (int i = 0; i < m; i++)
+            J[j * cap + i] = (J[j * cap + i] - r[i]) / h;
+    }
+    return rc;
+}
+
 // Levenberg-Marquardt on the squared residuals with c kept in [0, 1]^N: the
 // Jacobian by forward differences (N rollouts of the horizon), each step a
 // damped box-constrained least-squares problem. Converges in a few Jacobians
@@ -149,15 +200,8 @@ static double levenberg_marquardt(interval *iv, double *c, int max_evals, double
         f += r[i] * r[i];
     while (iv->evals - evals0 + N + 1 <= max_evals) {
         if (!fresh_jacobian) {
-            for (int j = 0; j < N; j++) {
-                double h = c[j] + 1e-3 <= 1.0 ? 1e-3 : -1e-3; // stay inside the box
-                memcpy(c_try, c, sizeof(double) * (size_t)N);
-                c_try[j] += h;
-                if (residuals(iv, c_try, r_try) != m)
-                    return 1e6; // diverged beside c: no Jacobian, let the caller search
-                for (int i = 0; i < m; i++)
-                    J[j * cap + i] = (r_try[i] - r[i]) / h;
-            }
+            if (jacobian(iv, c, m, r, J) < 0)
+                return 1e6; // diverged beside c: no Jacobian, let the caller search
             fresh_jacobian = 1;
         }
         double dmax = 0.0;
@@ -259,6 +303,8 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         for (int i = 0; i < N; i++)
             x[i] = fmin(1.0, fmax(0.0, k ? C_out[(size_t)(k - 1) * (size_t)N + (size_t)i] : ci[i]));
         msyn_throw_sim_save(sim, state);
+        if (opt->team)
+            msyn_rollout_team_sync(opt->team);
         double f = 1e6;
         nlopt_result r = NLOPT_SUCCESS;
         if (opt->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT)

@@ -18,6 +18,7 @@
 #define MSYN_ADAPT_H
 
 #include "export.h"
+#include "rollout_team.h"
 #include "throw_sim.h"
 
 MSYN_BEGIN_DECLS
@@ -50,6 +51,11 @@ typedef struct msyn_adapt_options {
     /// Called after each interval with its index, count and the interval's cost.
     void (*progress)(void *ctx, int interval, int n_intervals, double cost);
     void *progress_ctx;
+    /// Levenberg-Marquardt's Jacobian columns run at once on the team's
+    /// workers (borrowed; its worker 0 is the sim, model and state adapted),
+    /// each column's residuals into a slot of its own, so the result is the
+    /// same bytes as without one. NULL: one after another.
+    msyn_rollout_team *team;
 } msyn_adapt_options;
 
 /// Outcome.

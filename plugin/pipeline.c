@@ -211,6 +211,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     memcpy(res->dof_weight, ao.dof_weight, sizeof res->dof_weight);
     memcpy(res->calibrate_dof_weight, co.dof_weight, sizeof res->calibrate_dof_weight);
     res->passes = 1;
+    msyn_rollout_team *team = NULL;
     double t0;
     // raw replay: default parameters, extracted synergies (paper §3.2)
     if (!rc) {
@@ -238,7 +239,11 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     if (!rc) {
         t0 = now();
         msyn_throw_sim_set_driven(&sim, all);
-        if (!opt->adapt_off)
+        if (!opt->adapt_off && msyn_pool_threads(opt->pool) > 1 &&
+            !(team = msyn_rollout_team_create(opt->pool, &sim, model, st, err, n)))
+            rc = MSYN_EINVAL;
+        ao.team = team;
+        if (!rc && !opt->adapt_off)
             rc = msyn_adapt(&sim, model, st, in->C_init, res->C_adapted, &ao, &res->adapt, err, n);
         if (!rc && !opt->adapt_off && !opt->calibrate_off)
             rc = refine(&sim, model, st, in, opt, &co, &ao, dof, res, err, n);
@@ -249,6 +254,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
             res->c_correlation = msyn_correlation(in->C_init, 1, res->C_adapted, 1, T * N);
         }
     }
+    msyn_rollout_team_destroy(team);
     if (sim.start)
         msyn_throw_sim_free(&sim);
     msyn_state_destroy(st);

@@ -12,6 +12,7 @@
 #include "adapt.h"
 #include "calibrate.h"
 #include "param_file.h"
+#include "pool.h"
 #include "throw_sim.h"
 
 MSYN_BEGIN_DECLS
@@ -55,6 +56,11 @@ typedef struct msyn_pipeline_options {
     int passes;
     int refine_calibrate_evals;
     double refine_min_gain;
+    /// Threads for the adaptation's independent rollouts (borrowed; NULL or
+    /// one thread: all on the caller). Each worker gets a replica of the
+    /// skeleton (which must own its world), so the result is the same bytes
+    /// for any thread count. Not to be the pool a caller runs this from.
+    msyn_pool *pool;
 } msyn_pipeline_options;
 
 /// One stage's outcome.

@@ -76,6 +76,18 @@ void msyn_snapshot_restore(const msyn_snapshot *s, msyn_state *state)
         msyn_state_copy(state, s->state);
 }
 
+int msyn_snapshot_copy(msyn_snapshot *dst, const msyn_snapshot *src)
+{
+    if (dst->n != src->n || !dst->state != !src->state ||
+        (src->state && dst->state->n_muscles != src->state->n_muscles))
+        return MSYN_EINVAL;
+    if (src->n > 0)
+        memcpy(dst->rec, src->rec, sizeof *dst->rec * (size_t)src->n);
+    if (src->state)
+        msyn_state_copy(dst->state, src->state);
+    return 0;
+}
+
 void msyn_snapshot_destroy(msyn_snapshot *s)
 {
     if (!s)

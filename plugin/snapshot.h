@@ -31,6 +31,10 @@ msyn_snapshot *msyn_snapshot_create(const dBodyID *bodies, int n, const msyn_mod
 void msyn_snapshot_save(msyn_snapshot *snap, const msyn_state *state);
 /// Put the bodies back as recorded, and state if non-null.
 void msyn_snapshot_restore(const msyn_snapshot *snap, msyn_state *state);
+/// Copy what src recorded into dst (the same body count and muscle count), so that
+/// restoring dst puts dst's bodies (e.g. a replica's) where src's were. MSYN_EINVAL
+/// if the counts differ.
+int msyn_snapshot_copy(msyn_snapshot *dst, const msyn_snapshot *src);
 /// Free a snapshot.
 void msyn_snapshot_destroy(msyn_snapshot *snap);
 

@@ -1,0 +1,79 @@
+// msyn batch: many pipeline runs from a manifest, in parallel, with a summary.
+#include "batch_job.h"
+#include "cli.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <string.h>
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: msyn batch MANIFEST.json --out DIR [--threads N] [--resume] [--quiet]\n\n"
+            "Run every job of the manifest (msyn pipeline runs), several at once, each into\n"
+            "DIR/NAME/ (the files of msyn pipeline --out, and status.json), then write\n"
+            "DIR/summary.csv, DIR/summary.json (per job: status, r2 per DOF per stage,\n"
+            "c_correlation, seconds, message) and DIR/summary.png (r2 per job and stage).\n"
+            "Manifest: {\"defaults\": {...}, \"jobs\": [{\"name\": \"s1\", \"target\": \"T.csv\",\n"
+            "\"emg\": \"E.csv\", ...}, ...]}; a job's keys: target, emg, channels, synergies,\n"
+            "coeffs, kinematics, bvh, params, truth (paths relative to the manifest), from, to,\n"
+            "dt, synergy_count, passes, hold_arm, mode, adapt, dof_weights (as msyn pipeline's\n"
+            "options). Unknown keys, missing files or a name used twice stop it before any job\n"
+            "runs (exit 2). A failed job is recorded with its message and the others go on;\n"
+            "the exit status is 1 if any failed.\n"
+            "  --threads N  jobs at once (default: the number of cores); the outputs are the\n"
+            "               same bytes for any N, timings aside\n"
+            "  --resume     run only the jobs without DIR/NAME/status.json (each job's\n"
+            "               results are written as it finishes, so a killed batch goes on)\n"
+            "  --quiet      no progress lines\n");
+}
+
+int msyn_cmd_batch(int argc, char **argv)
+{
+    static const struct option opts[] = {{"out", required_argument, 0, 'o'},
+                                         {"threads", required_argument, 0, 'j'},
+                                         {"resume", no_argument, 0, 'r'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    const char *out = NULL;
+    long threads = 0;
+    int resume = 0, quiet = 0;
+    optind = 1;
+    for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
+        if (c == 'o')
+            out = optarg;
+        else if (c == 'j' && msyn_cli_int("batch", "threads", optarg, 1, 1024, &threads))
+            return MSYN_EXIT_BAD_INPUT;
+        else if (c == 'r')
+            resume = 1;
+        else if (c == 'q')
+            quiet = 1;
+        else if (c == 'h')
+            return help(stdout), MSYN_EXIT_OK;
+        else if (c != 'j')
+            return help(stderr), MSYN_EXIT_BAD_INPUT;
+    }
+    if (optind + 1 != argc || !out) {
+        fprintf(stderr, "msyn batch: give one MANIFEST.json and --out DIR\n");
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    msyn_batch_ctx ctx;
+    int status = msyn_batch_prepare(&ctx, argv[optind], out, resume);
+    ctx.quiet = quiet;
+    char err[256];
+    msyn_pool *pool = status ? NULL : msyn_pool_create((int)threads, err, sizeof err);
+    if (!status && !pool) {
+        fprintf(stderr, "msyn batch: %s\n", err);
+        status = MSYN_EXIT_INTERNAL;
+    }
+    if (!status) {
+        msyn_farm farm = msyn_batch_farm(&ctx);
+        status = msyn_farm_local(pool, ctx.todo, ctx.n_todo, &farm) ? MSYN_EXIT_INTERNAL : 0;
+        int summary = msyn_batch_summarise(&ctx);
+        status = status ? status : summary;
+    }
+    msyn_pool_destroy(pool);
+    msyn_batch_ctx_free(&ctx);
+    return status;
+}
