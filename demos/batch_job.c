@@ -184,7 +184,7 @@ static int figure(const msyn_batch_ctx *ctx, const msyn_batch_row *rows, char *e
         int width = 120 + 60 * nb;
         rc = msyn_plot_bars(msyn_cli_path(path, sizeof path, ctx->out, "summary.png"),
                             width < 900 ? 900 : width > 4000 ? 4000 : width, 900,
-                            "batch: r2 per job and DOF", lp, nb, vp, titles, 3, err, n);
+                            "r2 per job and DOF (below 0 drawn as 0):", lp, nb, vp, titles, 3, err, n);
     } else {
         snprintf(err, n, "out of memory");
     }
