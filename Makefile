@@ -7,6 +7,8 @@
 #   make install PREFIX=/usr/local
 #   make SANITIZE=1 test   the same tests under ASan + UBSan (objects in build/san/)
 #   make TSAN=1 test   the same tests under ThreadSanitizer (objects in build/tsan/)
+#   make MPI=1         also build/msyn-mpi (OpenMPI's mpicc); make MPI=1 test-mpi runs
+#                     its tests under mpirun -np 3
 #   make fuzz         libFuzzer harnesses (clang, ASan + UBSan), FUZZ_SECONDS each
 #   make valgrind     msyn demo and msyn simulate under valgrind --leak-check=full
 #   make clean
@@ -72,7 +74,7 @@ TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH    := $(BUILD)/bench/bench
 INSTALLED:= $(BUILD)/installed/embed $(BUILD)/installed/api_cpp $(BUILD)/installed/game
 
-.PHONY: all deps test demo bench install clean data fuzz fuzz-run valgrind FORCE
+.PHONY: all deps test demo bench install clean data fuzz fuzz-run valgrind test-mpi FORCE
 .SECONDARY: # keep test objects between runs
 all: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
 
@@ -166,6 +168,45 @@ data: $(BUILD)/msyn
 
 bench: $(BENCH)
 	$(BENCH) --json $(BUILD)/bench.json --cflags "$(OPT) $(SANFLAGS)"
+
+# --- MPI (make MPI=1) ----------------------------------------------------
+# build/msyn-mpi: the CLI's batch over MPI ranks (plugin/mpi/, demos/mpi/),
+# compiled with mpicc; the library and the rest of the CLI are the plain build's.
+# OpenMPI comes from Debian, checked (and installed as root) only here.
+MPI_PKGS := libopenmpi-dev openmpi-bin
+MPICC    ?= mpicc
+MPI_SRC  := $(wildcard plugin/mpi/*.c demos/mpi/*.c)
+MPI_OBJ  := $(MPI_SRC:%.c=$(BUILD)/obj/%.o)
+ifeq ($(MPI),1)
+all: $(BUILD)/msyn-mpi
+endif
+
+$(BUILD)/mpi.stamp:
+	@$(call need_pkgs,$(MPI_PKGS))
+	@mkdir -p $(BUILD) && touch $@
+
+$(BUILD)/obj/plugin/mpi/%.o $(BUILD)/obj/demos/mpi/%.o: CFLAGS += -Iplugin/mpi
+$(BUILD)/obj/plugin/mpi/%.o: plugin/mpi/%.c $(wildcard plugin/mpi/*.h) $(HEADERS) | $(BUILD)/mpi.stamp $(BUILD)/flags.mk
+	@mkdir -p $(dir $@)
+	@echo "  MPICC   $<"
+	@$(MPICC) $(CFLAGS) $(PKG_CFLAGS) -c $< -o $@
+$(BUILD)/obj/demos/mpi/%.o: demos/mpi/%.c $(wildcard plugin/mpi/*.h) $(HEADERS) $(wildcard demos/*.h) | $(BUILD)/mpi.stamp $(BUILD)/flags.mk
+	@mkdir -p $(dir $@)
+	@echo "  MPICC   $<"
+	@$(MPICC) $(CFLAGS) $(PKG_CFLAGS) -c $< -o $@
+
+$(BUILD)/msyn-mpi: $(MPI_OBJ) $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a
+	@echo "  LD      $@"
+	@$(MPICC) $(LDFLAGS) -o $@ $(MPI_OBJ) $(CLI_LIB_OBJ) $(BUILD)/libmsyn.a $(PKG_LIBS)
+
+# The MPI tests: serial, --threads 2 and mpirun -np 3 outputs byte-identical
+# (timings aside); a worker killed mid-run is reported and its job re-issued.
+$(BUILD)/tests/mpi/test_mpi: tests/mpi/test_mpi.c tests/batch_outputs.h tests/test_cli.h | $(BUILD)/flags.mk
+	@mkdir -p $(dir $@)
+	@echo "  LD      $@"
+	@$(CC) $(CFLAGS) $(PKG_CFLAGS) -Itests -o $@ $< $(LDFLAGS) $(PKG_LIBS)
+test-mpi: $(BUILD)/msyn-mpi $(BUILD)/msyn $(BUILD)/tests/mpi/test_mpi
+	@MSYN=$(BUILD)/msyn MSYN_MPI=$(BUILD)/msyn-mpi sh tests/run.sh $(BUILD)/tests/mpi/test_mpi
 
 # --- fuzzing and valgrind -------------------------------------------------
 # Tools only these targets need are checked (and installed as root) here, the

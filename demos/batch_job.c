@@ -19,12 +19,14 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-int msyn_batch_prepare(msyn_batch_ctx *ctx, const char *manifest, const char *out, int resume)
+int msyn_batch_prepare(msyn_batch_ctx *ctx, const char *manifest, const char *out, int resume,
+                       int writer)
 {
     memset(ctx, 0, sizeof *ctx);
     char err[1024];
     if (msyn_batch_read(manifest, &ctx->batch, err, sizeof err)) {
-        fprintf(stderr, "msyn batch: %s\n", err);
+        if (writer)
+            fprintf(stderr, "msyn batch: %s\n", err);
         return MSYN_EXIT_BAD_INPUT;
     }
     ctx->out = out;
@@ -33,6 +35,8 @@ int msyn_batch_prepare(msyn_batch_ctx *ctx, const char *manifest, const char *ou
         fprintf(stderr, "msyn batch: out of memory\n");
         return MSYN_EXIT_INTERNAL;
     }
+    if (!writer)
+        return 0;
     if (msyn_cli_mkdir("batch", out))
         return MSYN_EXIT_BAD_INPUT;
     for (int i = 0; i < ctx->batch.n_jobs; i++)

@@ -28,7 +28,22 @@ static void help(FILE *fp)
             "  --quiet      no progress lines\n");
 }
 
-int msyn_cmd_batch(int argc, char **argv)
+// The jobs on a thread pool of `threads` (0: the number of cores).
+static int run_local(msyn_batch_ctx *ctx, int threads)
+{
+    char err[256];
+    msyn_pool *pool = msyn_pool_create(threads, err, sizeof err);
+    if (!pool) {
+        fprintf(stderr, "msyn batch: %s\n", err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    msyn_farm farm = msyn_batch_farm(ctx);
+    int rc = msyn_farm_local(pool, ctx->todo, ctx->n_todo, &farm);
+    msyn_pool_destroy(pool);
+    return rc ? MSYN_EXIT_INTERNAL : 0;
+}
+
+int msyn_batch_main(int argc, char **argv, msyn_batch_runner run, int writer)
 {
     static const struct option opts[] = {{"out", required_argument, 0, 'o'},
                                          {"threads", required_argument, 0, 'j'},
@@ -50,30 +65,28 @@ int msyn_cmd_batch(int argc, char **argv)
         else if (c == 'q')
             quiet = 1;
         else if (c == 'h')
-            return help(stdout), MSYN_EXIT_OK;
+            return writer ? (help(stdout), MSYN_EXIT_OK) : MSYN_EXIT_OK;
         else if (c != 'j')
-            return help(stderr), MSYN_EXIT_BAD_INPUT;
+            return writer ? (help(stderr), MSYN_EXIT_BAD_INPUT) : MSYN_EXIT_BAD_INPUT;
     }
     if (optind + 1 != argc || !out) {
-        fprintf(stderr, "msyn batch: give one MANIFEST.json and --out DIR\n");
+        if (writer)
+            fprintf(stderr, "msyn batch: give one MANIFEST.json and --out DIR\n");
         return MSYN_EXIT_BAD_INPUT;
     }
     msyn_batch_ctx ctx;
-    int status = msyn_batch_prepare(&ctx, argv[optind], out, resume);
+    int status = msyn_batch_prepare(&ctx, argv[optind], out, resume, writer);
     ctx.quiet = quiet;
-    char err[256];
-    msyn_pool *pool = status ? NULL : msyn_pool_create((int)threads, err, sizeof err);
-    if (!status && !pool) {
-        fprintf(stderr, "msyn batch: %s\n", err);
-        status = MSYN_EXIT_INTERNAL;
-    }
-    if (!status) {
-        msyn_farm farm = msyn_batch_farm(&ctx);
-        status = msyn_farm_local(pool, ctx.todo, ctx.n_todo, &farm) ? MSYN_EXIT_INTERNAL : 0;
-        int summary = msyn_batch_summarise(&ctx);
+    if (!status) { // the summary of what finished, even if the run stopped early
+        status = run(&ctx, (int)threads);
+        int summary = writer ? msyn_batch_summarise(&ctx) : 0;
         status = status ? status : summary;
     }
-    msyn_pool_destroy(pool);
     msyn_batch_ctx_free(&ctx);
     return status;
+}
+
+int msyn_cmd_batch(int argc, char **argv)
+{
+    return msyn_batch_main(argc, argv, run_local, 1);
 }
