@@ -83,20 +83,26 @@ static const char *compiler(void)
 
 int main(int argc, char **argv)
 {
-    const char *json = NULL, *cflags = "";
+    const char *json = NULL, *cflags = "", *only = NULL;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!strcmp(argv[i], "--json"))
             json = argv[i + 1];
         else if (!strcmp(argv[i], "--cflags"))
             cflags = argv[i + 1];
+        else if (!strcmp(argv[i], "--only")) // one group, e.g. --only batch
+            only = argv[i + 1];
     }
+    static const struct {
+        const char *name;
+        void (*fn)(void);
+    } groups[] = {{"muscle", bench_muscle}, {"synergy", bench_synergy},
+                  {"skeleton", bench_skeleton}, {"pipeline", bench_pipeline},
+                  {"throw", bench_throw}, {"character", bench_character},
+                  {"batch", bench_batch}};
     printf("%-28s %14s %-6s %s\n", "figure", "median", "unit", "target");
-    bench_muscle();
-    bench_synergy();
-    bench_skeleton();
-    bench_pipeline();
-    bench_throw();
-    bench_character();
+    for (size_t g = 0; g < sizeof groups / sizeof groups[0]; g++)
+        if (!only || !strcmp(only, groups[g].name))
+            groups[g].fn();
     if (json) {
         // Written beside the final name, then renamed: a reader never sees half a file.
         char tmp[4096];

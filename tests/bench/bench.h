@@ -18,5 +18,6 @@ void bench_skeleton(void);
 void bench_pipeline(void);
 void bench_throw(void);
 void bench_character(void);
+void bench_batch(void);
 
 #endif
