@@ -185,7 +185,7 @@ static int figure(const msyn_batch_ctx *ctx, const msyn_batch_row *rows, char *e
                 }
             }
         char path[4200];
-        int width = 120 + 60 * nb;
+        int width = 120 + 80 * nb;
         rc = msyn_plot_bars(msyn_cli_path(path, sizeof path, ctx->out, "summary.png"),
                             width < 900 ? 900 : width > 4000 ? 4000 : width, 900,
                             "r2 per job and DOF (below 0 drawn as 0):", lp, nb, vp, titles, 3, err, n);

@@ -12,7 +12,7 @@
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: msyn demo [--out DIR] [--report FILE.json] [--data DIR]\n\n"
+            "usage: msyn demo [--out DIR] [--report FILE.json] [--data DIR] [--threads N]\n\n"
             "The synergy-driven forward-dynamics pipeline on the bundled recorded twin\n"
             "(" TWIN ", made by `msyn twin --seed 1`): synergies extracted from its EMG\n"
             "(22 throws), a raw replay with the default muscles, calibration of F0, l_mr, r,\n"
@@ -22,17 +22,21 @@ static void help(FILE *fp)
             "calibrated parameters in the report.\n"
             "  --out DIR          outputs (default out/demo)\n"
             "  --report FILE.json the report (default DIR/report.json)\n"
-            "  --data DIR         another twin (from `msyn twin --seed S --out DIR`)\n");
+            "  --data DIR         another twin (from `msyn twin --seed S --out DIR`)\n"
+            "  --threads N        threads for the adaptation's rollouts (default: the number\n"
+            "                     of cores); the same results for any N\n");
 }
 
 int msyn_cmd_demo(int argc, char **argv)
 {
     msyn_job job = msyn_default_job("demo");
     const char *data = NULL;
+    long threads = 0;
     job.out = "out/demo";
     static const struct option opts[] = {{"out", required_argument, 0, 'o'},
                                          {"report", required_argument, 0, 'r'},
                                          {"data", required_argument, 0, 'd'},
+                                         {"threads", required_argument, 0, 'j'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     optind = 1;
@@ -43,9 +47,11 @@ int msyn_cmd_demo(int argc, char **argv)
             job.report = optarg;
         else if (c == 'd')
             data = optarg;
+        else if (c == 'j' && msyn_cli_int("demo", "threads", optarg, 1, 1024, &threads))
+            return MSYN_EXIT_BAD_INPUT;
         else if (c == 'h')
             return help(stdout), MSYN_EXIT_OK;
-        else
+        else if (c != 'j')
             return help(stderr), MSYN_EXIT_BAD_INPUT;
     }
     if (optind < argc) {
@@ -61,6 +67,12 @@ int msyn_cmd_demo(int argc, char **argv)
     job.emg = msyn_cli_path(emg, sizeof emg, data, "emg.csv");
     job.kinematics = msyn_cli_path(kin, sizeof kin, data, "kinematics.csv");
     job.truth = msyn_cli_path(truth, sizeof truth, data, "truth.json");
+    msyn_pool *pool = msyn_pool_create((int)threads, err, sizeof err);
+    if (!pool)
+        return fprintf(stderr, "msyn demo: %s\n", err), MSYN_EXIT_INTERNAL;
+    job.options.pool = pool;
     printf("msyn demo: the pipeline on the recorded twin in %s\n", data);
-    return msyn_job_run(&job);
+    int status = msyn_job_run(&job);
+    msyn_pool_destroy(pool);
+    return status;
 }
