@@ -123,7 +123,7 @@ static void test_mpi_dead_worker(void **state)
     char cmd[4096];
     // mpirun in the background; its status into killed.done when it ends
     snprintf(cmd, sizeof cmd,
-             "(MSYN_MPI_DEAD_AFTER=3 mpirun --allow-run-as-root --oversubscribe --enable-recovery"
+             "(MSYN_MPI_DEAD_AFTER=5 mpirun --allow-run-as-root --oversubscribe --enable-recovery"
              " -np 3 %s batch %s/jobs.json --out %s > %s/killed.out 2> %s/killed.err;"
              " echo $? > %s.tmp && mv %s.tmp %s) &",
              mpi_bin(), test_dir, out, test_dir, test_dir, done, done, done);
