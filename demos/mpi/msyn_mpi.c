@@ -50,6 +50,8 @@ int main(int argc, char **argv)
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     int status;
+    // another farmed command (the throw atlas) adds its branch here: its
+    // main with a runner that calls msyn_farm_mpi, like run_mpi
     if (argc >= 2 && !strcmp(argv[1], "batch")) {
         status = msyn_batch_main(argc - 1, argv + 1, run_mpi, rank == 0);
     } else {
