@@ -42,8 +42,10 @@ MSYN_END_DECLS
 // plugin: the ODE-facing layer
 #include "adapt.h"
 #include "ball.h"
+#include "batch.h"
 #include "calibrate.h"
 #include "contact.h"
+#include "farm.h"
 #include "gltf_export.h"
 #include "kinematic_drive.h"
 #include "muscle_layer.h"
@@ -51,6 +53,7 @@ MSYN_END_DECLS
 #include "param_file.h"
 #include "pool.h"
 #include "pipeline.h"
+#include "rollout_team.h"
 #include "scene.h"
 #include "simulation.h"
 #include "skel_throw.h"

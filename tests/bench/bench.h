@@ -20,5 +20,6 @@ void bench_throw(void);
 void bench_character(void);
 void bench_gltf(void);
 void bench_atlas(void);
+void bench_batch(void);
 
 #endif
