@@ -1,6 +1,7 @@
 #include "flexion_csv.h"
 #include "csv_table.h"
 #include "errors.h"
+#include "throw_sim.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -35,10 +36,11 @@ int msyn_flexion_read(const char *path, double from, double to, double dt_sim, m
                            "%s:%d:1 (time_s): sampling is not uniform (step %g s, the first is %g s)",
                            path, msyn_table_line(&t, r), step, dt);
     }
-    double steps = dt_sim > 0 ? dt / dt_sim : 1.0;
-    if (!rc && (steps < 0.5 || fabs(steps - lround(steps)) > 1e-6 * steps))
-        rc = msyn_fail(err, n, MSYN_EINVAL, "%s: the sampling period %g s is not a whole number "
-                       "of %g s simulation steps", path, dt, dt_sim);
+    double step = 0.0;
+    int steps = 0;
+    char why[256];
+    if (!rc && dt_sim > 0 && msyn_control_step(dt, dt_sim, &step, &steps, why, sizeof why))
+        rc = msyn_fail(err, n, MSYN_EINVAL, "%s: %s", path, why);
     int r0 = 0, r1 = rc ? 0 : t.n_rows;
     while (r0 < r1 && t.data[(size_t)r0 * w] < from - 1e-9)
         r0++;
@@ -52,6 +54,8 @@ int msyn_flexion_read(const char *path, double from, double to, double dt_sim, m
     if (!rc) {
         f->n = r1 - r0;
         f->period = dt;
+        f->dt = step;
+        f->steps = steps;
         f->t_offset = t.data[(size_t)r0 * w];
         f->t = malloc(sizeof(double) * (size_t)f->n);
         f->q = malloc(sizeof(double) * 3 * (size_t)f->n);

@@ -13,12 +13,16 @@ typedef struct msyn_flexion {
     double *t;        ///< n times (s), from 0 at the window's first sample
     double *q;        ///< n x 3 angles (rad)
     double t_offset;  ///< the file's time of the first sample (s)
-    double period;    ///< sampling period (s)
+    double period;    ///< sampling period (s): the control interval
+    double dt;        ///< the simulation step for it: msyn_control_step(period, dt asked)
+    int steps;        ///< simulation steps per sample (0 when no dt was asked)
 } msyn_flexion;
 
 /// Read path, keep the rows in [from, to] s (to < 0: to the end); at least 3
-/// samples, sampled every whole number of simulation steps dt (s; dt <= 0: any
-/// period). 0, or MSYN_EPARSE/EINVAL/EIO/ENOMEM with "FILE:LINE:COL (column): ..." in err.
+/// samples, at any uniform rate. dt (s) is the simulation step asked for: the
+/// largest step <= it that divides the period goes to f->dt (dt itself when it
+/// does; dt <= 0: none). 0, or MSYN_EPARSE/EINVAL/EIO/ENOMEM with
+/// "FILE:LINE:COL (column): ..." in err.
 int msyn_flexion_read(const char *path, double from, double to, double dt, msyn_flexion *f,
                       char *err, size_t err_len);
 void msyn_flexion_free(msyn_flexion *f);

@@ -55,6 +55,8 @@ typedef struct inputs {
     int n_target;
     double *t, *q;               // target times (s, from 0) and angles (rad)
     double t_offset;             // target time of the first sample in the file
+    double period, dt;           // control interval (the target's period) and simulation step (s)
+    int steps;                   // simulation steps per control interval
     msyn_skeleton *sk;
     int flex[3];
     msyn_kinematics kin;         // the other DOF at the simulation rate
@@ -93,6 +95,9 @@ static int load_target(const msyn_job *job, inputs *in)
     in->t = f.t; // the job owns them from here
     in->q = f.q;
     in->t_offset = f.t_offset;
+    in->period = f.period;
+    in->dt = f.dt;
+    in->steps = f.steps;
     return 0;
 }
 
@@ -517,6 +522,12 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     json_object_object_add(a, "w_effort", json_object_new_double(ao->w_effort));
     json_object_object_add(a, "evaluations", json_object_new_int(res->adapt.evals));
     json_object_object_add(r, "adaptation", a);
+    json_object *smp = json_object_new_object(); // C(t) per target sample, whole steps per sample
+    json_object_object_add(smp, "control_interval_s", json_object_new_double(in->period));
+    json_object_object_add(smp, "dt_requested_s", json_object_new_double(job->dt));
+    json_object_object_add(smp, "dt_s", json_object_new_double(in->dt));
+    json_object_object_add(smp, "steps_per_interval", json_object_new_int(in->steps));
+    json_object_object_add(r, "sampling", smp);
     char *ps = msyn_param_set_to_json(&res->calibrated);
     json_object_object_add(r, "params", ps ? json_tokener_parse(ps) : NULL);
     free(ps);
@@ -536,6 +547,10 @@ static void print_table(const inputs *in, const msyn_pipeline_result *res, const
     if (job->emg)
         printf("synergies: N = %d from %s (VAF %.3f), %d throws averaged, %.2f s\n", in->ci.n_synergies, job->emg,
                in->ci.vaf, in->ci.throws_found, in->extract_seconds);
+    if (in->dt != job->dt) // the target's period is not a whole number of --dt steps
+        printf("simulation step %.6g ms: %d per %.6g ms control interval (the largest step <= "
+               "--dt %g ms that divides it)\n", 1e3 * in->dt, in->steps, 1e3 * in->period,
+               1e3 * job->dt);
     printf("%-11s %9s %9s %9s   %9s %9s %9s %9s\n", "stage", "r2 sh", "r2 el", "r2 wr", "RMSE sh",
            "RMSE el", "RMSE wr", "seconds");
     for (int s = 0; s < res->n_stages; s++) {
@@ -593,7 +608,7 @@ static int load_inputs(const msyn_job *job, inputs *in)
     }
     if (!status && (job->kinematics || job->bvh))
         status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in->sk, in->t_offset,
-                                      in->t[in->n_target - 1], job->dt, job->hold_arm, &in->kin);
+                                      in->t[in->n_target - 1], in->dt, job->hold_arm, &in->kin);
     if (!status)
         status = job->emg ? load_emg(job, in) : load_synergies(job, in);
     if (!status && msyn_cli_mkdir(job->cmd, job->out))
@@ -612,7 +627,7 @@ static int run_pipeline(const msyn_job *job, const inputs *in, msyn_pipeline_res
                                .target_time = in->t, .target = in->q, .n_target = in->n_target,
                                .params = &in->params, .W = in->ci.W,
                                .n_synergies = in->ci.n_synergies, .C_init = in->ci.C_init,
-                               .dt = job->dt};
+                               .dt = in->dt};
     memcpy(pin.flexion_dof, in->flex, sizeof in->flex);
     msyn_pipeline_options opt = job->options;
     if (isatty(2)) {

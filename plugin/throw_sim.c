@@ -6,6 +6,28 @@
 #include <stdlib.h>
 #include <string.h>
 
+int msyn_control_step(double period, double dt_max, double *dt, int *steps, char *err, size_t n)
+{
+    *dt = 0.0, *steps = 0;
+    if (!(dt_max > 0.0) || !(period > 0.0) || !isfinite(dt_max) || !isfinite(period))
+        return msyn_fail(err, n, MSYN_EINVAL, "time step %g s / control period %g s must be > 0",
+                         dt_max, period);
+    double ratio = period / dt_max;
+    if (!(ratio < MSYN_MAX_STEPS_PER_PERIOD + 0.5))
+        return msyn_fail(err, n, MSYN_EINVAL, "control period %g s is more than %d time steps of %g s",
+                         period, MSYN_MAX_STEPS_PER_PERIOD, dt_max);
+    long whole = lround(ratio);
+    if (whole >= 1 && fabs(whole * dt_max - period) <= 1e-9 * period) { // dt_max divides it
+        *dt = dt_max, *steps = (int)whole;
+        return 0;
+    }
+    long k = (long)ceil(ratio - 1e-6); // the fewest whole steps no longer than dt_max
+    if (k < 1)
+        k = 1;
+    *dt = period / (double)k, *steps = (int)k;
+    return 0;
+}
+
 int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const msyn_model *model,
                         char *err, size_t n)
 {
@@ -15,13 +37,9 @@ int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const ms
     if (def->n_target < 2)
         return msyn_fail(err, n, MSYN_EINVAL, "target: %d samples, at least 2 needed", def->n_target);
     double period = def->target_time[1] - def->target_time[0];
-    if (!(def->dt > 0.0) || !(period > 0.0))
-        return msyn_fail(err, n, MSYN_EINVAL, "time step %g s / control period %g s must be > 0",
-                         def->dt, period);
-    sim->steps_per_sample = (int)lround(period / def->dt);
-    if (sim->steps_per_sample < 1 || fabs(sim->steps_per_sample * def->dt - period) > 1e-9 * period)
-        return msyn_fail(err, n, MSYN_EINVAL, "time step %g s does not divide the control period %g s",
-                         def->dt, period);
+    int rc = msyn_control_step(period, def->dt, &sim->def.dt, &sim->steps_per_sample, err, n);
+    if (rc)
+        return rc;
     for (int k = 2; k < def->n_target; k++)
         if (fabs(def->target_time[k] - def->target_time[k - 1] - period) > 1e-6 * period)
             return msyn_fail(err, n, MSYN_EINVAL, "target: sample %d is not %g s after the previous",

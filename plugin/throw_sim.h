@@ -26,13 +26,28 @@ typedef struct msyn_throw_def {
     const double *target_time; ///< n_target sample times (s), uniform spacing = control period
     const double *target;      ///< n_target x 3 flexion angles q_d (rad)
     int n_target;
-    double dt;                 ///< simulation step (s), divides the control period
+    /// simulation step, at most (s): init uses msyn_control_step's choice,
+    /// dt itself when it divides the control period (sim->def.dt holds it)
+    double dt;
 } msyn_throw_def;
+
+/// The simulation step for a control period (the target's sample period), so
+/// that C(t) stays one value per target sample at any rate: the largest step
+/// <= dt_max that divides the period into whole steps. That is dt_max itself
+/// when period / dt_max is whole (to 1e-9 of the period; the step is then
+/// returned bit for bit), else period / ceil(period / dt_max - 1e-6), so at
+/// most a millionth above dt_max (e.g. a 120 Hz target with dt_max 2 ms:
+/// 5 steps of 1.6667 ms). *steps gets the steps per period. 0, or MSYN_EINVAL
+/// with a message when period or dt_max is not a finite number > 0 or the
+/// period needs more than MSYN_MAX_STEPS_PER_PERIOD steps.
+enum { MSYN_MAX_STEPS_PER_PERIOD = 100000 };
+int msyn_control_step(double period, double dt_max, double *dt, int *steps, char *err,
+                      size_t err_len);
 
 /// A throw ready to be simulated again and again.
 typedef struct msyn_throw_sim {
     msyn_throw_def def;
-    int steps_per_sample;      ///< control period / dt
+    int steps_per_sample;      ///< control period / def.dt
     msyn_snapshot *start;      ///< pose at target_time[0]
     msyn_snapshot *scratch;    ///< for msyn_throw_sim_save/restore at an interval
     double *q, *qd, *q_lo;     ///< n_dof scratch targets
@@ -47,7 +62,8 @@ typedef struct msyn_throw_sim {
     void *step_ctx;
 } msyn_throw_sim;
 
-/// Prepare (the skeleton is posed at the first sample and snapshotted). 0 or
+/// Prepare (the skeleton is posed at the first sample and snapshotted); the
+/// step is msyn_control_step(control period, def->dt), kept in sim->def.dt. 0 or
 /// MSYN_EINVAL/MSYN_ENOMEM with a message.
 int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const msyn_model *model,
                         char *err, size_t err_len);
