@@ -35,7 +35,8 @@ static void help(FILE *fp)
             "                      deviation at their first value instead of following them\n"
             "  --from S, --to S    window of the target (s)\n"
             "  --mode joint        calibrate the three DOF together (default); per-dof: one at a\n"
-            "                      time, the others following the target (the paper)\n"
+            "                      time, the others following the target (the paper)\n");
+    fprintf(fp,
             "  --adapt penalised   activation dynamics in the loop, squared errors over 120 ms ahead\n"
             "                      (60 ms for the wrist; c following the extracted C's course over\n"
             "                      them), penalties on ||c - c_init|| and effort,\n"
