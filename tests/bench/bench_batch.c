@@ -1,4 +1,4 @@
-// Batch figures: the same batch of four twin jobs (seeds 1..4, one pass each)
+// Batch figures: the same batch of eight twin jobs (seeds 1..8, one pass each)
 // through msyn batch on 1 and 2 threads, alternately, three times each (side
 // by side in one run, so other load on the machine hits both alike): the
 // speedup is the ratio of the medians. One pipeline fit on 1 and 2 threads
@@ -13,7 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
-enum { JOBS = 4, REPS = 3 };
+enum { JOBS = 8, REPS = 3 };
 static const char *const root = "build/bench_batch";
 
 static int cmp(const void *a, const void *b)
