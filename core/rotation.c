@@ -113,3 +113,16 @@ int msyn_rot_frame(const double given[9], const double origin[3], double out[9],
         *moved = !(zero || identity) || origin[0] != 0 || origin[1] != 0 || origin[2] != 0;
     return 0;
 }
+
+void msyn_rot_z_onto(const double z[3], double out[9])
+{
+    double ax[3] = {-z[1], z[0], 0}, sa = sqrt(ax[0] * ax[0] + ax[1] * ax[1]);
+    static const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    memcpy(out, id, sizeof id);
+    if (sa > 1e-12) {
+        ax[0] /= sa, ax[1] /= sa;
+        msyn_rot_axis_angle(ax, atan2(sa, z[2]), out);
+    } else if (z[2] < 0) {
+        msyn_rot_coord(0, M_PI, out);
+    }
+}

@@ -12,6 +12,9 @@ MSYN_BEGIN_DECLS
 void msyn_rot_axis_angle(const double a[3], double angle, double out[9]);
 /// out = rotation by angle about coordinate axis k (0 x, 1 y, 2 z).
 void msyn_rot_coord(int k, double angle, double out[9]);
+/// The shortest rotation taking the local z axis onto unit vector z (a half
+/// turn about x when z points down -z): how a capsule along z is laid along a segment.
+void msyn_rot_z_onto(const double z[3], double out[9]);
 /// c = a b (c may alias neither a nor b).
 void msyn_rot_mul(const double a[9], const double b[9], double c[9]);
 /// c = a^T b.

@@ -555,15 +555,8 @@ msyn_gltf_body msyn_gltf_body_from_spec(const msyn_body_spec *s)
     for (int k = 0; k < 3; k++)
         b.offset[k] = s->joint_pos[k] + 0.5 * s->seg[k] - s->com[k];
     if (s->geom != MSYN_GEOM_BOX && len > 0) { // local z onto seg, as skeleton.c
-        double z[3] = {s->seg[0] / len, s->seg[1] / len, s->seg[2] / len};
-        double ax[3] = {-z[1], z[0], 0}, sa = sqrt(ax[0] * ax[0] + ax[1] * ax[1]);
-        double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-        if (sa > 1e-12) {
-            ax[0] /= sa, ax[1] /= sa;
-            msyn_rot_axis_angle(ax, atan2(sa, z[2]), r);
-        } else if (z[2] < 0) {
-            msyn_rot_coord(0, M_PI, r);
-        }
+        double z[3] = {s->seg[0] / len, s->seg[1] / len, s->seg[2] / len}, r[9];
+        msyn_rot_z_onto(z, r);
         msyn_rot_to_quat(r, b.offset_quat);
     }
     return b;

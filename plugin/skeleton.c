@@ -214,15 +214,8 @@ msyn_skeleton *msyn_skeleton_create(const msyn_skeleton_def *def, char *err, siz
             dGeomSetOffsetPosition(g, off[0], off[1], off[2]);
             if (s->geom == MSYN_GEOM_CAPSULE && len > 0) {
                 // Rotate local z onto seg.
-                double z[3] = {s->seg[0] / len, s->seg[1] / len, s->seg[2] / len};
-                double ax[3] = {-z[1], z[0], 0}, sa = sqrt(ax[0] * ax[0] + ax[1] * ax[1]);
-                double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-                if (sa > 1e-12) {
-                    ax[0] /= sa, ax[1] /= sa;
-                    msyn_rot_axis_angle(ax, atan2(sa, z[2]), r);
-                } else if (z[2] < 0) {
-                    msyn_rot_coord(0, M_PI, r);
-                }
+                double z[3] = {s->seg[0] / len, s->seg[1] / len, s->seg[2] / len}, r[9];
+                msyn_rot_z_onto(z, r);
                 dMatrix3 R = {r[0], r[1], r[2], 0, r[3], r[4], r[5], 0, r[6], r[7], r[8], 0};
                 dGeomSetOffsetRotation(g, R);
             }
