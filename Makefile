@@ -157,6 +157,7 @@ NODE_DIR := $(abspath $(BUILD))/node
 test: $(TESTS) $(BUILD)/msyn $(INSTALLED) $(if $(BROWSER_TEST),$(NODE_DIR)/installed)
 	@MSYN=$(BUILD)/msyn STAGE_BIN=$(STAGE)$(PREFIX)/bin NODE_DIR=$(NODE_DIR) \
 	  GAME=$(BUILD)/installed/game VIEW_OUT=$(abspath $(BUILD))/view_test \
+	  $(if $(SANFLAGS),MSYN_SANITIZED=1) \
 	  sh tests/run.sh $(TESTS) $(INSTALLED) tests/installed/cli_elsewhere.sh \
 	  tests/installed/game_quickstep.sh $(BROWSER_TEST)
 

@@ -5,7 +5,10 @@
 // Prints the fraction within 10 cm and the distribution (median, 95th
 // percentile, worst) of the landing error and of the plan and refinement
 // times; asserts the landing fractions (no timed assertion: the times are
-// make bench's throw_plan_us and throw_refine_ms).
+// make bench's throw_plan_us and throw_refine_ms). Under the sanitizers
+// (MSYN_SANITIZED set by make SANITIZE=1 / TSAN=1 test), whose slowdown would
+// eat a wall-clock budget, the first 20 targets only, each refinement held to
+// its rollout budget alone so the run is the same whatever the speed.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -22,7 +25,7 @@
 #include "throw_atlas.h"
 #include "twin_throw.h"
 
-enum { TARGETS = 200 };
+enum { TARGETS = 200, SANITIZED_TARGETS = 20 };
 
 static int cmp(const void *a, const void *b)
 {
@@ -65,8 +68,10 @@ static void random_targets(void **st)
     static double e0[TARGETS], e1[TARGETS], off[TARGETS], us[TARGETS], ms[TARGETS];
     int hit0 = 0, hit1 = 0, close = 0, n = 0, rollouts = 0, misses_low = 0;
     uint64_t seed = 15;
+    const int sanitized = getenv("MSYN_SANITIZED") != NULL,
+              targets = sanitized ? SANITIZED_TARGETS : TARGETS;
     double d1 = a.d0 + (a.nd - 1) * a.dstep, h1 = a.h0 + (a.nh - 1) * a.hstep;
-    while (n < TARGETS) {
+    while (n < targets) {
         double d = a.d0 + (d1 - a.d0) * uniform(&seed), h = a.h0 + (h1 - a.h0) * uniform(&seed);
         double b = 2 * M_PI * uniform(&seed), psi, e;
         msyn_throw_shape sh;
@@ -87,7 +92,7 @@ static void random_targets(void **st)
         } else
             assert_int_equal(rc, 0);
         us[n] = p.plan_us, e0[n] = dist(L, T), hit0 += e0[n] <= 0.1;
-        po.sim = &s, po.refine_ms = 50;
+        po.sim = &s, po.refine_ms = sanitized ? 1e9 : 50;
         assert_int_equal(msyn_throw_plan(&a, &pl, T, &po, &p, err, sizeof err), 0);
         rc = msyn_character_throw_plan(&def, &a, &p, T, L, &rep, err, sizeof err);
         if (rc == MSYN_EDIVERGED) { // never came down to the target's height: a miss
@@ -101,9 +106,10 @@ static void random_targets(void **st)
         n++;
     }
     print_message("%d targets in the reachable region (seed 15): %.1f%% within 10 cm without "
-                  "refinement, %.1f%% with (50 ms, %.2f rollouts on average); %.1f%% of the "
+                  "refinement, %.1f%% with (%s, %.2f rollouts on average); %.1f%% of the "
                   "refined throws land within 1 cm of the plan's prediction\n", n, 100.0 * hit0 / n,
-                  100.0 * hit1 / n, (double)rollouts / n, 100.0 * close / n);
+                  100.0 * hit1 / n, sanitized ? "rollout budget only" : "50 ms",
+                  (double)rollouts / n, 100.0 * close / n);
     print_message("%d unrefined throws never came down to their target's height (their error: "
                   "from where the ball landed)\n", misses_low);
     spread("landing error, no refinement", e0, n, 100, "cm");
