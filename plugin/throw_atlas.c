@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <nlopt.h>
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -375,7 +376,10 @@ typedef struct build_ctx {
     msyn_skel_throw **sim;     ///< per worker, made on first use
     int *rc;                   ///< per worker
     char (*err)[256];          ///< per worker
-    int ih;                    ///< the row the current run fits
+    int *order;                ///< job i's distance column (sweep_order)
+    int *row0_done;            ///< 1: the first row's cell id is fitted (under lock)
+    pthread_mutex_t lock;
+    pthread_cond_t row0_cond;
     atomic_int done;
 } build_ctx;
 
@@ -443,35 +447,78 @@ static int first_cell(const msyn_throw_atlas *a, msyn_skel_throw *s, double h)
     return best < 0 ? 0 : best >= a->nd ? a->nd - 1 : best;
 }
 
-// The first row (h0): d swept outwards from first_cell, each cell started
-// from the last reachable one.
-static void build_first_row(size_t i, int worker, void *ctx)
+// The first row's sweep order: outwards from id0 along d, the two directions
+// interleaved (id0, id0 + 1, id0 - 1, id0 + 2, id0 - 2, ..., then whichever
+// side is longer). Each cell's predecessor in its direction comes earlier.
+static void sweep_order(int nd, int id0, int *order)
 {
-    (void)i;
-    build_ctx *b = ctx;
-    msyn_throw_atlas *a = b->a;
-    msyn_skel_throw *s = worker_sim(b, worker);
-    if (!s)
-        return;
-    int id0 = first_cell(a, s, a->h0);
-    for (int dir = 1; dir >= -1; dir -= 2) {
-        const msyn_throw_shape *start = dir < 0 ? &a->cell[id0].shape : NULL;
-        for (int id = dir > 0 ? id0 : id0 - 1; id >= 0 && id < a->nd; id += dir) {
-            fit_one(b, s, 0, id, start);
-            if (a->cell[id].reachable || !start)
-                start = &a->cell[id].shape;
-        }
+    int k = 0;
+    order[k++] = id0;
+    for (int r = 1; k < nd; r++) {
+        if (id0 + r < nd)
+            order[k++] = id0 + r;
+        if (id0 - r >= 0)
+            order[k++] = id0 - r;
     }
 }
 
-// A cell of a later row, started from the cell below it (the same d): the
-// rows are continued upwards, so neighbours in h keep one kind of throw.
-static void build_up(size_t i, int worker, void *ctx)
+// Wait until the first row's cell id is fitted (or its job gave up).
+static void wait_first_row(build_ctx *b, int id)
+{
+    pthread_mutex_lock(&b->lock);
+    while (!b->row0_done[id])
+        pthread_cond_wait(&b->row0_cond, &b->lock);
+    pthread_mutex_unlock(&b->lock);
+}
+
+static void mark_first_row(build_ctx *b, int id)
+{
+    pthread_mutex_lock(&b->lock);
+    b->row0_done[id] = 1;
+    pthread_cond_broadcast(&b->row0_cond);
+    pthread_mutex_unlock(&b->lock);
+}
+
+// The start of first-row cell id: nothing (the recorded throw) for id0; else
+// the last reachable cell between id0 and id, walking from id0 towards id
+// (id0's own even if it is unreachable) - the serial sweep's continuation.
+static const msyn_throw_shape *first_row_start(const msyn_throw_atlas *a, int id0, int id)
+{
+    if (id == id0)
+        return NULL;
+    int dir = id > id0 ? 1 : -1, from = id0;
+    for (int k = id0 + dir; k != id; k += dir)
+        if (a->cell[k].reachable)
+            from = k;
+    return &a->cell[from].shape;
+}
+
+// Job i: the distance column order[i]. Its first-row cell waits for the
+// cell before it in its sweep direction (all the cells between it and id0
+// are then done: each waited for its own predecessor), then the cells above
+// it, each started from the cell below (continuation upwards: neighbours in
+// h keep one kind of throw). So every cell starts from what the serial
+// sweep gave it, whatever the thread count.
+//
+// No deadlock: the pool hands jobs out in index order, and the predecessor's
+// column comes earlier in order[], so a job only ever waits on a job already
+// handed out to a worker. That worker is running it, and the smallest-index
+// job still waiting waits on a job which is itself not waiting (its own
+// predecessor is done), so the first row always advances. Every job marks its
+// first-row cell done, even when it fits nothing (no throw object).
+static void build_column(size_t i, int worker, void *ctx)
 {
     build_ctx *b = ctx;
+    msyn_throw_atlas *a = b->a;
+    int id = b->order[i], id0 = b->order[0];
+    if (id != id0)
+        wait_first_row(b, id > id0 ? id - 1 : id + 1);
     msyn_skel_throw *s = worker_sim(b, worker);
     if (s)
-        fit_one(b, s, b->ih, (int)i, &b->a->cell[(b->ih - 1) * b->a->nd + (int)i].shape);
+        fit_one(b, s, 0, id, first_row_start(a, id0, id));
+    mark_first_row(b, id);
+    for (int ih = 1; s && ih < a->nh; ih++)
+        fit_one(b, s, ih, id, &a->cell[(ih - 1) * a->nd + id].shape);
 }
 
 // How far the plan interpolated at (d, h) lands beyond d, thrown as planned
@@ -521,10 +568,12 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
     msyn_skel_throw *s = calloc(1, sizeof *s);
     if (!s)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
-    int rc = make(ctx, s, err, n);
+    int rc = make(ctx, s, err, n), id0 = 0;
     if (!rc) {
         s->sk->predictive_stops = o->predictive_stops;
         rc = msyn_throw_atlas_init(a, s, o, err, n);
+        if (!rc)
+            id0 = first_cell(a, s, a->h0);
         msyn_skel_throw_free(s);
     }
     free(s);
@@ -542,11 +591,17 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
     b.err = calloc((size_t)T, sizeof *b.err);
     if (!b.sim || !b.rc || !b.err)
         rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    b.order = calloc((size_t)a->nd, sizeof *b.order);
+    b.row0_done = calloc((size_t)a->nd, sizeof *b.row0_done);
+    if (!b.order || !b.row0_done)
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    else
+        sweep_order(a->nd, id0, b.order);
     atomic_init(&b.done, 0);
+    pthread_mutex_init(&b.lock, NULL);
+    pthread_cond_init(&b.row0_cond, NULL);
     if (!rc)
-        msyn_pool_run(pool, 1, build_first_row, &b);
-    for (b.ih = 1; !rc && b.ih < a->nh; b.ih++)
-        msyn_pool_run(pool, (size_t)a->nd, build_up, &b);
+        msyn_pool_run(pool, (size_t)a->nd, build_column, &b);
     if (!rc)
         msyn_pool_run(pool, (size_t)(a->nd * a->nh), build_midway, &b);
     msyn_pool_destroy(pool);
@@ -557,7 +612,9 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
             msyn_skel_throw_free(b.sim[w]);
         free(b.sim[w]);
     }
-    free(b.sim), free(b.rc), free(b.err);
+    free(b.sim), free(b.rc), free(b.err), free(b.order), free(b.row0_done);
+    pthread_mutex_destroy(&b.lock);
+    pthread_cond_destroy(&b.row0_cond);
     if (rc)
         msyn_throw_atlas_free(a);
     else
