@@ -1,12 +1,16 @@
 // The throw atlas: one cell's fit (d 4 m, h 0.5 m, from the recorded throw),
 // a plan from the bundled atlas without simulation, and its refinement
-// (50 ms budget), each the median of several runs after a warm-up.
+// (50 ms budget), each the median of several runs after a warm-up; and a
+// reduced atlas (d 3..6.5 m, h 0..1 m, 24 cells, 60 rollouts per cell) built
+// on 1 and 2 threads alternately, the speedup the ratio of the medians.
 #include "bench.h"
 #include "data_path.h"
 #include "throw_atlas.h"
 #include "twin_throw.h"
 
 #include <stdio.h>
+
+enum { ATLAS_REPS = 3 };
 
 typedef struct atlas_bench {
     msyn_throw_atlas a;
@@ -47,6 +51,62 @@ static double one_plan(void *arg)
     return b->refine_ms > 0 ? p.refine_ms : p.plan_us;
 }
 
+static int make_twin(void *ctx, msyn_skel_throw *s, char *err, size_t n)
+{
+    (void)ctx;
+    return msyn_skel_throw_init_twin(s, err, n);
+}
+
+// The reduced atlas on `threads` (-1 on failure); its cells' shapes and
+// errors into *sum (FNV-1a 64: a check that both thread counts did the same work).
+static double build_seconds(int threads, unsigned long long *sum)
+{
+    msyn_atlas_options o = msyn_default_atlas_options();
+    o.d0 = 3.0, o.d1 = 6.5, o.h0 = 0.0, o.h1 = 1.0, o.evals = 60, o.threads = threads;
+    msyn_throw_atlas a;
+    char err[256];
+    if (msyn_throw_atlas_build(make_twin, NULL, &o, &a, err, sizeof err)) {
+        fprintf(stderr, "bench_atlas: %s\n", err);
+        return -1;
+    }
+    double t = a.build_seconds;
+    *sum = 14695981039346656037ull;
+    for (int i = 0; i < a.nd * a.nh; i++) {
+        const unsigned char *p = (const unsigned char *)&a.cell[i].shape;
+        for (size_t k = 0; k < sizeof a.cell[i].shape; k++)
+            *sum = (*sum ^ p[k]) * 1099511628211ull;
+        p = (const unsigned char *)&a.cell[i].error;
+        for (size_t k = 0; k < sizeof a.cell[i].error; k++)
+            *sum = (*sum ^ p[k]) * 1099511628211ull;
+    }
+    msyn_throw_atlas_free(&a);
+    return t;
+}
+
+static double median3(double *v)
+{
+    double a = v[0], b = v[1], c = v[2];
+    return a > b ? (b > c ? b : a > c ? c : a) : (a > c ? a : b > c ? c : b);
+}
+
+// 1 vs 2 threads, alternately, in one run (the same cells: checked).
+static void atlas_speedup(void)
+{
+    double one[ATLAS_REPS], two[ATLAS_REPS];
+    unsigned long long c1, c2;
+    for (int r = 0; r < ATLAS_REPS; r++) {
+        one[r] = build_seconds(1, &c1), two[r] = build_seconds(2, &c2);
+        if (one[r] < 0 || two[r] < 0)
+            return;
+        if (c1 != c2) {
+            fprintf(stderr, "bench_atlas: 1 and 2 threads fitted different cells\n");
+            return;
+        }
+    }
+    bench_report("atlas_build_seconds_1thread", median3(one), "s", "24 cells, 60 rollouts each");
+    bench_report("atlas_speedup_2threads", median3(one) / median3(two), "x", ">= 1.8");
+}
+
 void bench_atlas(void)
 {
     static atlas_bench b;
@@ -67,4 +127,5 @@ void bench_atlas(void)
                  "refinement within a 50 ms budget");
     msyn_skel_throw_free(&b.s);
     msyn_throw_atlas_free(&b.a);
+    atlas_speedup();
 }
