@@ -6,6 +6,7 @@
 #include "json_file.h"
 #include "plot.h"
 #include "skel_throw.h"
+#include "skeleton_table.h"
 #include "throw_bodies.h"
 #include "throw_atlas_run.h"
 #include "throw_frames.h"
@@ -29,7 +30,7 @@ static void help(FILE *fp)
             "                  [--release-time S] [--restitution E] [--friction MU]\n"
             "                  [--report FILE.json] [--frames] [--glb FILE.glb] --out DIR\n"
             "       msyn throw [--atlas ATLAS.json] --target x,y,z [--target ...] [--refine-ms MS]\n"
-            "                  [model options as above] [--report FILE.json] --out DIR\n\n"
+            "                  [--threads N] [model options as above] [--report FILE.json] --out DIR\n\n"
             "A recorded throw on the skeleton with a size-5 football (0.43 kg, r 0.11 m) in the\n"
             "right hand, released at peak hand speed along the throw direction; free flight,\n"
             "ground and target contacts through ODE. The other DOF follow the recorded motion.\n"
@@ -66,6 +67,8 @@ static void help(FILE *fp)
             "                       refine_ms, rollouts, reachable\n"
             "  --atlas ATLAS.json   the atlas (msyn atlas; default the bundled throw_atlas.json)\n"
             "  --refine-ms MS       refine each plan with rollouts within MS ms (default 0: none)\n"
+            "  --threads N          --target throws at once (default: the number of cores); the\n"
+            "                       report is the same for any N but for the wall times\n"
             "Writes DIR/report.json, DIR/C_recorded.csv, and per target DIR/C_adapted_<D>m.csv,\n"
             "DIR/ball_path_<D>m.csv, and DIR/throws.png (ball paths and C(t)); DIR/bodies.json +\n"
             "bodies.csv: every body of the first throw (or the recorded one) per 10 ms sample.\n");
@@ -221,10 +224,12 @@ static int plot(const char *path, const msyn_skel_throw *s, const msyn_skel_thro
 typedef struct throw_run {
     double D[MAX_TARGETS], release, restitution, friction;
     int nt, frames, from_twin, given;
+    long threads;                 // --target throws at once (0: the number of cores)
     const char *out, *report, *glb;
     msyn_throw_input source;
     msyn_skel_throw_options opt;  // the fits' (the defaults)
     msyn_skel_throw s;
+    msyn_skel_throw_def def;      // the files' model (its skeleton: each throw makes its own)
     msyn_skel_throw_result res[MAX_TARGETS], nominal;
     msyn_atlas_run points;        // --target: planned from an atlas
     char atlas[4096];
@@ -266,7 +271,8 @@ static int parse_options(throw_run *r, int argc, char **argv)
         {"recorded", required_argument, 0, 'Q'},     {"kinematics", required_argument, 0, 'K'},
         {"glb", required_argument, 0, 'G'},
         {"atlas", required_argument, 0, 'A'},        {"target", required_argument, 0, 'X'},
-        {"refine-ms", required_argument, 0, 'M'},    {0, 0, 0, 0}};
+        {"refine-ms", required_argument, 0, 'M'},    {"threads", required_argument, 0, 'j'},
+        {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
         int bad = 0;
@@ -285,6 +291,7 @@ static int parse_options(throw_run *r, int argc, char **argv)
         case 'A': r->points.atlas = optarg; break;
         case 'X': bad = msyn_atlas_run_add_target(&r->points, optarg); break;
         case 'M': bad = msyn_cli_double("throw", "refine-ms", optarg, &r->points.refine_ms); break;
+        case 'j': bad = msyn_cli_int("throw", "threads", optarg, 1, 1024, &r->threads); break;
         case 'R': r->report = optarg; break;
         case 'o': r->out = optarg; break;
         case 'G': r->glb = optarg; break;
@@ -314,8 +321,8 @@ static int check_options(throw_run *r)
         msg = "--restitution must be in [0, 1], --friction >= 0";
     else if (r->points.n_targets && (r->nt || r->release >= 0 || r->frames))
         msg = "--target goes without --target-distance, --release-time and --frames";
-    else if ((r->points.atlas || r->points.refine_ms) && !r->points.n_targets)
-        msg = "--atlas and --refine-ms go with --target";
+    else if ((r->points.atlas || r->points.refine_ms || r->threads) && !r->points.n_targets)
+        msg = "--atlas, --refine-ms and --threads go with --target";
     else if (!(r->points.refine_ms >= 0 && r->points.refine_ms <= 60000))
         msg = "--refine-ms must be in [0, 60000]";
     else if (r->nt && r->release >= 0)
@@ -325,6 +332,24 @@ static int check_options(throw_run *r)
     if (msg)
         fprintf(stderr, "msyn throw: %s\n", msg);
     return msg ? MSYN_EXIT_BAD_INPUT : 0;
+}
+
+// A throw of the model given (the files', on a new skeleton, or the twin's)
+// with the ball's contact options: one more like r->s, for a thread of its own.
+static int make_throw(void *ctx, msyn_skel_throw *s, char *err, size_t n)
+{
+    const throw_run *r = ctx;
+    int rc;
+    if (r->given) {
+        msyn_skel_throw_def def = r->def;
+        def.skeleton = msyn_skeleton_create_default(1.86, 72.0, 0, err, n);
+        rc = def.skeleton ? msyn_skel_throw_init(s, &def, err, n) : MSYN_EINVAL;
+    } else {
+        rc = msyn_skel_throw_init_twin(s, err, n);
+    }
+    if (!rc)
+        s->ball_def.restitution = r->restitution, s->ball_def.friction = r->friction;
+    return rc;
 }
 
 // The throw, from the files or the twin; 0 or an exit status.
@@ -341,6 +366,7 @@ static int prepare(throw_run *r)
             (rc = msyn_throw_input_load(&r->source, &def)))
             return rc;
         rc = msyn_skel_throw_init(&r->s, &def, err, sizeof err);
+        r->def = def, r->def.skeleton = NULL; // r->s owns it now
     } else {
         rc = msyn_skel_throw_init_twin(&r->s, err, sizeof err);
     }
@@ -515,6 +541,7 @@ static int throw_main(throw_run *r, int argc, char **argv)
         return status;
     if (r->points.n_targets) { // target points, planned from an atlas
         r->points.out = r->out, r->points.report = r->report;
+        r->points.threads = (int)r->threads, r->points.make = make_throw, r->points.make_ctx = r;
         if ((status = msyn_cli_bundled("throw", &r->points.atlas, "throw_atlas.json", r->atlas,
                                        sizeof r->atlas)))
             return status;

@@ -2,11 +2,13 @@
 #include "character.h"
 #include "cli.h"
 #include "json_file.h"
+#include "pool.h"
 #include "throw_atlas.h"
 
 #include <json.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 int msyn_atlas_run_add_target(msyn_atlas_run *r, const char *text)
@@ -53,33 +55,110 @@ static json_object *target_json(const double *T, const msyn_planned_throw *p, co
     return o;
 }
 
-// Plan and execute target i; 0 or a code with a message.
-static int one(const msyn_atlas_run *r, const msyn_throw_atlas *a, msyn_skel_throw *s, int i,
-               json_object *arr, int *hits, char *err, size_t n)
+// One target's outcome.
+typedef struct target_out {
+    int rc;
+    char err[512];
+    msyn_planned_throw p;
+    double L[3], e;
+} target_out;
+
+// The targets' jobs: per worker a throw object for the refinement (worker 0:
+// the one given; the others made on their first job), per target an outcome.
+typedef struct targets_ctx {
+    const msyn_atlas_run *r;
+    const msyn_throw_atlas *a;
+    msyn_skel_throw *given, **own;
+    target_out *out;
+} targets_ctx;
+
+// The throw object a worker refines with; NULL (message in o) if it cannot be made.
+static msyn_skel_throw *worker_throw(targets_ctx *t, int worker, target_out *o)
 {
+    if (worker == 0 || t->r->refine_ms <= 0) // no refinement: s is only read
+        return t->given;
+    if (!t->own[worker]) {
+        msyn_skel_throw *s = calloc(1, sizeof *s);
+        if (!s || !t->r->make) {
+            free(s);
+            o->rc = MSYN_ENOMEM, snprintf(o->err, sizeof o->err, "no throw for worker %d", worker);
+            return NULL;
+        }
+        if ((o->rc = t->r->make(t->r->make_ctx, s, o->err, sizeof o->err))) {
+            free(s);
+            return NULL;
+        }
+        t->own[worker] = s;
+    }
+    return t->own[worker];
+}
+
+// Job i: plan and execute target i into its outcome.
+static void one(size_t i, int worker, void *ctx)
+{
+    targets_ctx *t = ctx;
+    target_out *o = &t->out[i];
+    msyn_skel_throw *s = worker_throw(t, worker, o);
+    if (!s)
+        return;
     msyn_character_def def = msyn_default_character_def();
     msyn_character_def_set_throw(&def, s);
     msyn_thrower_place place = msyn_character_place(&def);
     msyn_plan_options po = msyn_default_plan_options();
-    po.sim = r->refine_ms > 0 ? s : NULL;
-    po.refine_ms = r->refine_ms;
-    msyn_planned_throw p;
-    double L[3];
-    const double *T = r->target[i];
-    int rc = msyn_throw_plan(a, &place, T, &po, &p, err, n);
-    if (!rc)
-        rc = msyn_character_throw_plan(&def, a, &p, T, L, NULL, err, n);
-    if (rc)
-        return rc;
-    double e = sqrt(pow(L[0] - T[0], 2) + pow(L[1] - T[1], 2) + pow(L[2] - T[2], 2));
-    *hits += e <= 0.1;
+    po.sim = t->r->refine_ms > 0 ? s : NULL;
+    po.refine_ms = t->r->refine_ms;
+    const double *T = t->r->target[i];
+    o->rc = msyn_throw_plan(t->a, &place, T, &po, &o->p, o->err, sizeof o->err);
+    if (!o->rc)
+        o->rc = msyn_character_throw_plan(&def, t->a, &o->p, T, o->L, NULL, o->err, sizeof o->err);
+    if (!o->rc)
+        o->e = sqrt(pow(o->L[0] - T[0], 2) + pow(o->L[1] - T[1], 2) + pow(o->L[2] - T[2], 2));
+}
+
+// Target i's line on stdout.
+static void print_target(const double *T, const target_out *o)
+{
+    const msyn_planned_throw *p = &o->p;
     printf("target (%.2f, %.2f, %.2f) m: d %.2f m, h %.2f m, %s; planned in %.1f us%s, refined "
            "%.1f ms (%d rollouts); lands (%.3f, %.3f, %.3f), %.1f cm off (predicted %.1f cm): %s\n",
-           T[0], T[1], T[2], p.d, p.h, p.reachable ? "reachable" : "OUTSIDE the reachable region",
-           p.plan_us, "", p.refine_ms, p.rollouts, L[0], L[1], L[2], 100 * e,
-           100 * p.predicted_error, e <= 0.1 ? "hit (within 10 cm)" : "MISSED");
-    json_object_array_add(arr, target_json(T, &p, L, e));
-    return 0;
+           T[0], T[1], T[2], p->d, p->h, p->reachable ? "reachable" : "OUTSIDE the reachable region",
+           p->plan_us, "", p->refine_ms, p->rollouts, o->L[0], o->L[1], o->L[2], 100 * o->e,
+           100 * p->predicted_error, o->e <= 0.1 ? "hit (within 10 cm)" : "MISSED");
+}
+
+// Every target on a pool of r->threads, then, in target order, the lines and
+// report entries; 0 or a code with a message (the first target that failed).
+static int run_targets(const msyn_atlas_run *r, const msyn_throw_atlas *a, msyn_skel_throw *s,
+                       json_object *arr, int *hits, char *err, size_t n)
+{
+    msyn_pool *pool = msyn_pool_create(r->make || r->refine_ms <= 0 ? r->threads : 1, err, n);
+    if (!pool)
+        return MSYN_ENOMEM;
+    int T = msyn_pool_threads(pool), rc = 0;
+    targets_ctx t = {.r = r, .a = a, .given = s, .own = calloc((size_t)T, sizeof *t.own),
+                     .out = calloc((size_t)r->n_targets, sizeof *t.out)};
+    if (!t.own || !t.out)
+        rc = MSYN_ENOMEM, snprintf(err, n, "out of memory");
+    else
+        msyn_pool_run(pool, (size_t)r->n_targets, one, &t);
+    msyn_pool_destroy(pool);
+    for (int i = 0; !rc && i < r->n_targets; i++) {
+        const target_out *o = &t.out[i];
+        if ((rc = o->rc)) {
+            snprintf(err, n, "%s", o->err);
+            break;
+        }
+        print_target(r->target[i], o);
+        *hits += o->e <= 0.1;
+        json_object_array_add(arr, target_json(r->target[i], &o->p, o->L, o->e));
+    }
+    for (int w = 0; t.own && w < T; w++)
+        if (t.own[w]) {
+            msyn_skel_throw_free(t.own[w]);
+            free(t.own[w]);
+        }
+    free(t.own), free(t.out);
+    return rc;
 }
 
 int msyn_atlas_run_targets(const msyn_atlas_run *r, msyn_skel_throw *s)
@@ -95,8 +174,7 @@ int msyn_atlas_run_targets(const msyn_atlas_run *r, msyn_skel_throw *s)
     }
     json_object *o = json_object_new_object(), *arr = json_object_new_array();
     int hits = 0;
-    for (int i = 0; !rc && i < r->n_targets; i++)
-        rc = one(r, &a, s, i, arr, &hits, err, sizeof err);
+    rc = run_targets(r, &a, s, arr, &hits, err, sizeof err);
     json_object_object_add(o, "atlas", json_object_new_string(r->atlas));
     json_object_object_add(o, "targets", arr);
     json_object_object_add(o, "targets_hit", json_object_new_int(hits));

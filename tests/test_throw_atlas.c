@@ -3,8 +3,11 @@
 // nearest reachable cell), the plan's heading and predicted landing in z-up
 // and y-up worlds, the JSON round trip and the refusal of another format,
 // version, model or synergy set, a truncated file and NaN cells; then a small
-// atlas of the twin's throw: the same bytes for 1 and 2 threads, releases
-// upward or level, and a refined plan a character lands within 1 cm of.
+// atlas of the twin's throw: the same bytes for 1 and 2 threads (and, on a
+// 4 x 2 grid swept both ways along d, for 1, 2 and 3 threads), releases
+// upward or level, and a refined plan a character lands within 1 cm of;
+// `msyn throw --target` on 1 and 2 threads writes the same report (wall times
+// aside).
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <json.h>
 
 #include "character.h"
 #include "ode_world.h"
@@ -280,6 +284,57 @@ static void twin_atlas(void **st)
     msyn_throw_atlas_free(&a2);
 }
 
+// Two cells the same, wall time aside (field by field: no padding compared).
+static void assert_same_cell(const msyn_atlas_cell *x, const msyn_atlas_cell *y)
+{
+    assert_memory_equal(&x->shape, &y->shape, sizeof x->shape);
+    assert_memory_equal(x->landing, y->landing, sizeof x->landing);
+    assert_memory_equal(x->release_pos, y->release_pos, sizeof x->release_pos);
+    assert_memory_equal(x->release_vel, y->release_vel, sizeof x->release_vel);
+    assert_true(x->error == y->error && x->bearing == y->bearing && x->correlation == y->correlation);
+    assert_true(x->mid_d_error == y->mid_d_error && x->mid_h_error == y->mid_h_error);
+    assert_true(x->reachable == y->reachable && x->rollouts == y->rollouts);
+}
+
+// The build's columns overlap on the pool (a column's h0 cell waits for the
+// one before it in the sweep): d 2.5..4 m, the sweep starting at 3 m (the
+// recorded throw's), so it goes both ways; 1, 2 and 3 threads fit the same
+// cells, with the same starts, as a serial sweep (few rollouts: a quick test).
+static void atlas_any_threads(void **st)
+{
+    (void)st;
+    char err[512];
+    msyn_atlas_options o = msyn_default_atlas_options();
+    o.d0 = 2.5, o.d1 = 4.0, o.h0 = 0.0, o.h1 = 0.5, o.evals = 40;
+    msyn_throw_atlas a[3];
+    for (int t = 0; t < 3; t++) {
+        o.threads = t + 1;
+        assert_int_equal(msyn_throw_atlas_build(make_twin, NULL, &o, &a[t], err, sizeof err), 0);
+        assert_int_equal(a[t].nd * a[t].nh, 8);
+    }
+    int reachable = 0;
+    for (int i = 0; i < 8; i++) {
+        reachable += a[0].cell[i].reachable;
+        assert_true(a[0].cell[i].rollouts > 0 && a[0].cell[i].error < 100);
+        for (int t = 1; t < 3; t++)
+            assert_same_cell(&a[0].cell[i], &a[t].cell[i]);
+    }
+    print_message("4 x 2 atlas, 40 rollouts per cell: %d of 8 cells reachable, the same on 1, 2, 3 "
+                  "threads\n", reachable);
+    // a serial sweep's starts: the first row's 2.5 m cell is started from the 3 m one
+    msyn_skel_throw s;
+    assert_int_equal(make_twin(NULL, &s, err, sizeof err), 0);
+    s.sk->predictive_stops = o.predictive_stops;
+    msyn_atlas_cell c;
+    assert_int_equal(msyn_throw_atlas_fit_cell(&s, &a[1], 2.5, 0.0, &a[1].cell[1].shape, &o, &c,
+                                               err, sizeof err), 0);
+    assert_memory_equal(&c.shape, &a[1].cell[0].shape, sizeof c.shape);
+    assert_true(c.error == a[1].cell[0].error);
+    msyn_skel_throw_free(&s);
+    for (int t = 0; t < 3; t++)
+        msyn_throw_atlas_free(&a[t]);
+}
+
 // The CLI: bad atlases and options exit 2 naming file and field; the bundled
 // atlas plans and throws, its report has every per-target field.
 static void command_line(void **st)
@@ -317,6 +372,48 @@ static void command_line(void **st)
     msyn_throw_atlas_free(&a);
 }
 
+// A report without its wall times (plan_us, refine_ms), as text (free it).
+static char *report_untimed(const char *dir)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/%s/report.json", test_dir, dir);
+    json_object *o = json_object_from_file(path), *arr;
+    assert_non_null(o);
+    assert_true(json_object_object_get_ex(o, "targets", &arr));
+    assert_int_equal(json_object_array_length(arr), 5);
+    for (size_t i = 0; i < json_object_array_length(arr); i++) {
+        json_object *t = json_object_array_get_idx(arr, i), *v;
+        assert_true(json_object_object_get_ex(t, "plan_us", &v));
+        assert_true(json_object_object_get_ex(t, "refine_ms", &v));
+        json_object_object_del(t, "plan_us");
+        json_object_object_del(t, "refine_ms");
+    }
+    char *text = strdup(json_object_to_json_string_ext(o, JSON_C_TO_STRING_PLAIN));
+    json_object_put(o);
+    return text;
+}
+
+// Targets in parallel: the refinement's budget in rollouts only (a wall-clock
+// budget that binds would make the rollouts depend on the machine's load),
+// the 20 m target using all of it.
+static void throw_threads(void **st)
+{
+    (void)st;
+    const char *targets = "throw --target 3,1,0.3 --target 2.5,-1,0 --target 20,0,0 "
+                          "--target 4,0,0.5 --target 3.5,0.5,0.2 --refine-ms 60000";
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "%s --threads 1 --out $D/p1", targets);
+    assert_int_equal(test_cli_run(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s --threads 2 --out $D/p2", targets);
+    assert_int_equal(test_cli_run(cmd), 0);
+    char *one = report_untimed("p1"), *two = report_untimed("p2");
+    assert_non_null(strstr(one, "\"rollouts\":6")); // the 20 m target: every rollout allowed
+    assert_string_equal(one, two);
+    free(one), free(two);
+    assert_int_equal(test_cli_run("throw --threads 0 --target 3,0,0 --out $D/p0"), 2);
+    assert_int_equal(test_cli_run("throw --threads 2 --target-distance 3 --out $D/p0"), 2);
+}
+
 int main(void)
 {
     msyn_ode_init();
@@ -324,7 +421,9 @@ int main(void)
                                        cmocka_unit_test(plan_geometry),
                                        cmocka_unit_test(json_round_trip_and_refusals),
                                        cmocka_unit_test(twin_atlas),
-                                       cmocka_unit_test(command_line)};
+                                       cmocka_unit_test(atlas_any_threads),
+                                       cmocka_unit_test(command_line),
+                                       cmocka_unit_test(throw_threads)};
     int rc = cmocka_run_group_tests(tests, test_cli_setup, test_dir_teardown);
     msyn_ode_close();
     return rc;
