@@ -376,10 +376,11 @@ typedef struct build_ctx {
     msyn_skel_throw **sim;     ///< per worker, made on first use
     int *rc;                   ///< per worker
     char (*err)[256];          ///< per worker
-    int *order;                ///< job i's distance column (sweep_order)
-    int *row0_done;            ///< 1: the first row's cell id is fitted (under lock)
+    int id0;                   ///< the first row's sweep starts at this column
+    int *job;                  ///< job i's cell (wavefront_jobs)
+    int *cell_done;            ///< 1: cell i is fitted (under lock)
     pthread_mutex_t lock;
-    pthread_cond_t row0_cond;
+    pthread_cond_t cell_cond;
     atomic_int done;
 } build_ctx;
 
@@ -462,20 +463,41 @@ static void sweep_order(int nd, int id0, int *order)
     }
 }
 
-// Wait until the first row's cell id is fitted (or its job gave up).
-static void wait_first_row(build_ctx *b, int id)
+// The jobs' cells in wavefront order: column p of the sweep order and row h
+// on wavefront p + h, wavefronts in turn (h ascending within one). A cell
+// depends on one cell only (dependency_of), which is on the wavefront before.
+static void wavefront_jobs(const msyn_throw_atlas *a, const int *order, int *job)
+{
+    int k = 0;
+    for (int w = 0; w < a->nd + a->nh - 1; w++)
+        for (int h = 0; h < a->nh && h <= w; h++)
+            if (w - h < a->nd)
+                job[k++] = h * a->nd + order[w - h];
+}
+
+// The cell whose fit cell i starts from, -1 for none: below it, or in the
+// first row the one before it in the sweep from id0.
+static int dependency_of(const msyn_throw_atlas *a, int id0, int i)
+{
+    int id = i % a->nd, ih = i / a->nd;
+    if (ih > 0)
+        return i - a->nd;
+    return id == id0 ? -1 : id > id0 ? id - 1 : id + 1;
+}
+
+static void wait_cell(build_ctx *b, int i)
 {
     pthread_mutex_lock(&b->lock);
-    while (!b->row0_done[id])
-        pthread_cond_wait(&b->row0_cond, &b->lock);
+    while (!b->cell_done[i])
+        pthread_cond_wait(&b->cell_cond, &b->lock);
     pthread_mutex_unlock(&b->lock);
 }
 
-static void mark_first_row(build_ctx *b, int id)
+static void mark_cell(build_ctx *b, int i)
 {
     pthread_mutex_lock(&b->lock);
-    b->row0_done[id] = 1;
-    pthread_cond_broadcast(&b->row0_cond);
+    b->cell_done[i] = 1;
+    pthread_cond_broadcast(&b->cell_cond);
     pthread_mutex_unlock(&b->lock);
 }
 
@@ -493,32 +515,31 @@ static const msyn_throw_shape *first_row_start(const msyn_throw_atlas *a, int id
     return &a->cell[from].shape;
 }
 
-// Job i: the distance column order[i]. Its first-row cell waits for the
-// cell before it in its sweep direction (all the cells between it and id0
-// are then done: each waited for its own predecessor), then the cells above
-// it, each started from the cell below (continuation upwards: neighbours in
-// h keep one kind of throw). So every cell starts from what the serial
-// sweep gave it, whatever the thread count.
+// Job i: cell job[i], once the cell it depends on is done. In the first row
+// that is the cell before it in the sweep (so are all the cells between it
+// and id0: each waited for its own predecessor), above it the cell below
+// (continuation upwards: neighbours in h keep one kind of throw). So every
+// cell starts from what the serial sweep gave it, whatever the thread count,
+// while the columns overlap.
 //
-// No deadlock: the pool hands jobs out in index order, and the predecessor's
-// column comes earlier in order[], so a job only ever waits on a job already
-// handed out to a worker. That worker is running it, and the smallest-index
-// job still waiting waits on a job which is itself not waiting (its own
-// predecessor is done), so the first row always advances. Every job marks its
-// first-row cell done, even when it fits nothing (no throw object).
-static void build_column(size_t i, int worker, void *ctx)
+// No deadlock: a cell's dependency is on the wavefront before it, so its job
+// comes earlier; the pool hands jobs out in index order, so a job only ever
+// waits on a job already handed out to a worker, and the lowest-index job
+// not yet done waits on nothing (its dependency is done), so the build always
+// advances. Every job marks its cell done, even when it fits nothing.
+static void build_cell(size_t i, int worker, void *ctx)
 {
     build_ctx *b = ctx;
     msyn_throw_atlas *a = b->a;
-    int id = b->order[i], id0 = b->order[0];
-    if (id != id0)
-        wait_first_row(b, id > id0 ? id - 1 : id + 1);
+    int cell = b->job[i], dep = dependency_of(a, b->id0, cell);
+    if (dep >= 0)
+        wait_cell(b, dep);
     msyn_skel_throw *s = worker_sim(b, worker);
-    if (s)
-        fit_one(b, s, 0, id, first_row_start(a, id0, id));
-    mark_first_row(b, id);
-    for (int ih = 1; s && ih < a->nh; ih++)
-        fit_one(b, s, ih, id, &a->cell[(ih - 1) * a->nd + id].shape);
+    if (s && cell < a->nd)
+        fit_one(b, s, 0, cell, first_row_start(a, b->id0, cell));
+    else if (s)
+        fit_one(b, s, cell / a->nd, cell % a->nd, &a->cell[dep].shape);
+    mark_cell(b, cell);
 }
 
 // How far the plan interpolated at (d, h) lands beyond d, thrown as planned
@@ -591,17 +612,21 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
     b.err = calloc((size_t)T, sizeof *b.err);
     if (!b.sim || !b.rc || !b.err)
         rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
-    b.order = calloc((size_t)a->nd, sizeof *b.order);
-    b.row0_done = calloc((size_t)a->nd, sizeof *b.row0_done);
-    if (!b.order || !b.row0_done)
+    size_t n_cells = (size_t)(a->nd * a->nh);
+    int *order = calloc((size_t)a->nd, sizeof *order);
+    b.id0 = id0;
+    b.job = calloc(n_cells, sizeof *b.job);
+    b.cell_done = calloc(n_cells, sizeof *b.cell_done);
+    if (!order || !b.job || !b.cell_done)
         rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     else
-        sweep_order(a->nd, id0, b.order);
+        sweep_order(a->nd, id0, order), wavefront_jobs(a, order, b.job);
+    free(order);
     atomic_init(&b.done, 0);
     pthread_mutex_init(&b.lock, NULL);
-    pthread_cond_init(&b.row0_cond, NULL);
+    pthread_cond_init(&b.cell_cond, NULL);
     if (!rc)
-        msyn_pool_run(pool, (size_t)a->nd, build_column, &b);
+        msyn_pool_run(pool, n_cells, build_cell, &b);
     if (!rc)
         msyn_pool_run(pool, (size_t)(a->nd * a->nh), build_midway, &b);
     msyn_pool_destroy(pool);
@@ -612,9 +637,9 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
             msyn_skel_throw_free(b.sim[w]);
         free(b.sim[w]);
     }
-    free(b.sim), free(b.rc), free(b.err), free(b.order), free(b.row0_done);
+    free(b.sim), free(b.rc), free(b.err), free(b.job), free(b.cell_done);
     pthread_mutex_destroy(&b.lock);
-    pthread_cond_destroy(&b.row0_cond);
+    pthread_cond_destroy(&b.cell_cond);
     if (rc)
         msyn_throw_atlas_free(a);
     else

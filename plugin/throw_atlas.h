@@ -39,10 +39,10 @@
 // first row (h0) along d (continuation outwards from the recorded throw's
 // distance, each cell from the last reachable one before it), and every
 // higher cell from the cell below it (continuation upwards: neighbours keep
-// one kind of throw). It runs one pool job per distance column: the column's
-// first-row cell once the one before it in the sweep is done (a wait inside
-// the build's own context), then the cells above it; so the columns overlap
-// and every cell starts from what a serial sweep gives it. One throw object
+// one kind of throw). It runs one pool job per cell, in wavefronts (column p
+// of the sweep and row h on wavefront p + h), each waiting (inside the
+// build's own context) until the one cell it starts from is done; so the
+// columns overlap and every cell starts from what a serial sweep gives it. One throw object
 // and ODE world per pool worker, a rollout's result independent of what the
 // object threw before, so the atlas is bitwise the same for any thread count.
 #ifndef MSYN_THROW_ATLAS_H
@@ -159,8 +159,8 @@ int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, dou
 /// Build the whole atlas on o->threads (each worker's throw made with
 /// make(ctx)): the first row swept outwards along d from the cell nearest the
 /// recorded throw's landing, each cell started from the last reachable one;
-/// every later row's cell started from the cell below; one job per distance
-/// column, so columns overlap (above). 0 or a code.
+/// every later row's cell started from the cell below; one job per cell in
+/// wavefronts, so columns overlap (above). 0 or a code.
 int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_options *o,
                            msyn_throw_atlas *a, char *err, size_t err_len);
 /// The recorded throw's change (pace, pivot, cap) with a shape's numbers.
