@@ -465,7 +465,9 @@ static void sweep_order(int nd, int id0, int *order)
 
 // The jobs' cells in wavefront order: column p of the sweep order and row h
 // on wavefront p + h, wavefronts in turn (h ascending within one). A cell
-// depends on one cell only (dependency_of), which is on the wavefront before.
+// depends on one cell only (dependency_of), which is on an earlier wavefront
+// (the one below it: the wavefront before; the first row's previous cell in
+// its direction: earlier in the sweep order).
 static void wavefront_jobs(const msyn_throw_atlas *a, const int *order, int *job)
 {
     int k = 0;
@@ -522,7 +524,7 @@ static const msyn_throw_shape *first_row_start(const msyn_throw_atlas *a, int id
 // cell starts from what the serial sweep gave it, whatever the thread count,
 // while the columns overlap.
 //
-// No deadlock: a cell's dependency is on the wavefront before it, so its job
+// No deadlock: a cell's dependency is on an earlier wavefront, so its job
 // comes earlier; the pool hands jobs out in index order, so a job only ever
 // waits on a job already handed out to a worker, and the lowest-index job
 // not yet done waits on nothing (its dependency is done), so the build always
