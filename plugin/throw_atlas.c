@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <nlopt.h>
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -375,7 +376,11 @@ typedef struct build_ctx {
     msyn_skel_throw **sim;     ///< per worker, made on first use
     int *rc;                   ///< per worker
     char (*err)[256];          ///< per worker
-    int ih;                    ///< the row the current run fits
+    int id0;                   ///< the first row's sweep starts at this column
+    int *job;                  ///< job i's cell (wavefront_jobs)
+    int *cell_done;            ///< 1: cell i is fitted (under lock)
+    pthread_mutex_t lock;
+    pthread_cond_t cell_cond;
     atomic_int done;
 } build_ctx;
 
@@ -443,35 +448,100 @@ static int first_cell(const msyn_throw_atlas *a, msyn_skel_throw *s, double h)
     return best < 0 ? 0 : best >= a->nd ? a->nd - 1 : best;
 }
 
-// The first row (h0): d swept outwards from first_cell, each cell started
-// from the last reachable one.
-static void build_first_row(size_t i, int worker, void *ctx)
+// The first row's sweep order: outwards from id0 along d, the two directions
+// interleaved (id0, id0 + 1, id0 - 1, id0 + 2, id0 - 2, ..., then whichever
+// side is longer). Each cell's predecessor in its direction comes earlier.
+static void sweep_order(int nd, int id0, int *order)
 {
-    (void)i;
-    build_ctx *b = ctx;
-    msyn_throw_atlas *a = b->a;
-    msyn_skel_throw *s = worker_sim(b, worker);
-    if (!s)
-        return;
-    int id0 = first_cell(a, s, a->h0);
-    for (int dir = 1; dir >= -1; dir -= 2) {
-        const msyn_throw_shape *start = dir < 0 ? &a->cell[id0].shape : NULL;
-        for (int id = dir > 0 ? id0 : id0 - 1; id >= 0 && id < a->nd; id += dir) {
-            fit_one(b, s, 0, id, start);
-            if (a->cell[id].reachable || !start)
-                start = &a->cell[id].shape;
-        }
+    int k = 0;
+    order[k++] = id0;
+    for (int r = 1; k < nd; r++) {
+        if (id0 + r < nd)
+            order[k++] = id0 + r;
+        if (id0 - r >= 0)
+            order[k++] = id0 - r;
     }
 }
 
-// A cell of a later row, started from the cell below it (the same d): the
-// rows are continued upwards, so neighbours in h keep one kind of throw.
-static void build_up(size_t i, int worker, void *ctx)
+// The jobs' cells in wavefront order: column p of the sweep order and row h
+// on wavefront p + h, wavefronts in turn (h ascending within one). A cell
+// depends on one cell only (dependency_of), which is on an earlier wavefront
+// (the one below it: the wavefront before; the first row's previous cell in
+// its direction: earlier in the sweep order).
+static void wavefront_jobs(const msyn_throw_atlas *a, const int *order, int *job)
+{
+    int k = 0;
+    for (int w = 0; w < a->nd + a->nh - 1; w++)
+        for (int h = 0; h < a->nh && h <= w; h++)
+            if (w - h < a->nd)
+                job[k++] = h * a->nd + order[w - h];
+}
+
+// The cell whose fit cell i starts from, -1 for none: below it, or in the
+// first row the one before it in the sweep from id0.
+static int dependency_of(const msyn_throw_atlas *a, int id0, int i)
+{
+    int id = i % a->nd, ih = i / a->nd;
+    if (ih > 0)
+        return i - a->nd;
+    return id == id0 ? -1 : id > id0 ? id - 1 : id + 1;
+}
+
+static void wait_cell(build_ctx *b, int i)
+{
+    pthread_mutex_lock(&b->lock);
+    while (!b->cell_done[i])
+        pthread_cond_wait(&b->cell_cond, &b->lock);
+    pthread_mutex_unlock(&b->lock);
+}
+
+static void mark_cell(build_ctx *b, int i)
+{
+    pthread_mutex_lock(&b->lock);
+    b->cell_done[i] = 1;
+    pthread_cond_broadcast(&b->cell_cond);
+    pthread_mutex_unlock(&b->lock);
+}
+
+// The start of first-row cell id: nothing (the recorded throw) for id0; else
+// the last reachable cell between id0 and id, walking from id0 towards id
+// (id0's own even if it is unreachable) - the serial sweep's continuation.
+static const msyn_throw_shape *first_row_start(const msyn_throw_atlas *a, int id0, int id)
+{
+    if (id == id0)
+        return NULL;
+    int dir = id > id0 ? 1 : -1, from = id0;
+    for (int k = id0 + dir; k != id; k += dir)
+        if (a->cell[k].reachable)
+            from = k;
+    return &a->cell[from].shape;
+}
+
+// Job i: cell job[i], once the cell it depends on is done. In the first row
+// that is the cell before it in the sweep (so are all the cells between it
+// and id0: each waited for its own predecessor), above it the cell below
+// (continuation upwards: neighbours in h keep one kind of throw). So every
+// cell starts from what the serial sweep gave it, whatever the thread count,
+// while the columns overlap.
+//
+// No deadlock: a cell's dependency is on an earlier wavefront, so its job
+// comes earlier; the pool hands jobs out in index order, so a job only ever
+// waits on a job already handed out to a worker, and the lowest-index job
+// not yet done waits on nothing (its dependency is done), so the build always
+// advances. Every job marks its cell done, even when it fits nothing.
+static void build_cell(size_t i, int worker, void *ctx)
 {
     build_ctx *b = ctx;
+    msyn_throw_atlas *a = b->a;
+    int cell = b->job[i], dep = dependency_of(a, b->id0, cell);
+    if (dep >= 0)
+        wait_cell(b, dep);
     msyn_skel_throw *s = worker_sim(b, worker);
-    if (s)
-        fit_one(b, s, b->ih, (int)i, &b->a->cell[(b->ih - 1) * b->a->nd + (int)i].shape);
+    if (s && cell < a->nd)
+        fit_one(b, s, 0, cell, first_row_start(a, b->id0, cell));
+    else if (s)
+        fit_one(b, s, cell / a->nd, cell % a->nd, &a->cell[dep].shape);
+    mark_cell(b, cell);
 }
 
 // How far the plan interpolated at (d, h) lands beyond d, thrown as planned
@@ -521,10 +591,12 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
     msyn_skel_throw *s = calloc(1, sizeof *s);
     if (!s)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
-    int rc = make(ctx, s, err, n);
+    int rc = make(ctx, s, err, n), id0 = 0;
     if (!rc) {
         s->sk->predictive_stops = o->predictive_stops;
         rc = msyn_throw_atlas_init(a, s, o, err, n);
+        if (!rc)
+            id0 = first_cell(a, s, a->h0);
         msyn_skel_throw_free(s);
     }
     free(s);
@@ -542,11 +614,21 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
     b.err = calloc((size_t)T, sizeof *b.err);
     if (!b.sim || !b.rc || !b.err)
         rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    size_t n_cells = (size_t)(a->nd * a->nh);
+    int *order = calloc((size_t)a->nd, sizeof *order);
+    b.id0 = id0;
+    b.job = calloc(n_cells, sizeof *b.job);
+    b.cell_done = calloc(n_cells, sizeof *b.cell_done);
+    if (!order || !b.job || !b.cell_done)
+        rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    else
+        sweep_order(a->nd, id0, order), wavefront_jobs(a, order, b.job);
+    free(order);
     atomic_init(&b.done, 0);
+    pthread_mutex_init(&b.lock, NULL);
+    pthread_cond_init(&b.cell_cond, NULL);
     if (!rc)
-        msyn_pool_run(pool, 1, build_first_row, &b);
-    for (b.ih = 1; !rc && b.ih < a->nh; b.ih++)
-        msyn_pool_run(pool, (size_t)a->nd, build_up, &b);
+        msyn_pool_run(pool, n_cells, build_cell, &b);
     if (!rc)
         msyn_pool_run(pool, (size_t)(a->nd * a->nh), build_midway, &b);
     msyn_pool_destroy(pool);
@@ -557,7 +639,9 @@ int msyn_throw_atlas_build(msyn_throw_factory make, void *ctx, const msyn_atlas_
             msyn_skel_throw_free(b.sim[w]);
         free(b.sim[w]);
     }
-    free(b.sim), free(b.rc), free(b.err);
+    free(b.sim), free(b.rc), free(b.err), free(b.job), free(b.cell_done);
+    pthread_mutex_destroy(&b.lock);
+    pthread_cond_destroy(&b.cell_cond);
     if (rc)
         msyn_throw_atlas_free(a);
     else
