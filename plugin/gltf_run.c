@@ -88,8 +88,9 @@ int msyn_gltf_write_run(const msyn_gltf_motion *m, const char *dir, char *err, s
             memcpy(row + 1 + 7 * b, m->pos + 3 * (nb * (size_t)k + b), sizeof(double) * 3);
             memcpy(row + 4 + 7 * b, m->quat + 4 * (nb * (size_t)k + b), sizeof(double) * 4);
         }
-        memcpy(row + 1 + 7 * nb, m->curve + (size_t)m->n_curves * (size_t)k,
-               sizeof(double) * (size_t)m->n_curves);
+        if (m->n_curves > 0) // a run without curves may have none (curve NULL)
+            memcpy(row + 1 + 7 * nb, m->curve + (size_t)m->n_curves * (size_t)k,
+                   sizeof(double) * (size_t)m->n_curves);
     }
     snprintf(path, sizeof path, "%s/bodies.csv", dir);
     if (!rc)

@@ -10,6 +10,11 @@
 #include "test_dir.h"
 
 /// Group setup: the scratch directory, and $D naming it.
+// Under the sanitizer builds (make SANITIZE=1 / TSAN=1 test set MSYN_SANITIZED)
+// a few end-to-end tests run a reduced workload: the same code paths on less
+// data, since ASan and TSan slow them 3 to 15 times.
+static inline int test_sanitized(void) { return getenv("MSYN_SANITIZED") != NULL; }
+
 static inline int test_cli_setup(void **state)
 {
     if (test_dir_setup(state))

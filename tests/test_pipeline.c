@@ -130,12 +130,16 @@ static void demo_on_seed(int seed)
 static void seed_2(void **s)
 {
     (void)s;
+    if (test_sanitized()) // the same path as demo_on_the_twin, on other data
+        skip();
     demo_on_seed(2); // reached: 0.9964 / 0.9972 / 0.9990, calibrated 0.989 / 0.986 / 0.987
 }
 
 static void seed_3(void **s)
 {
     (void)s;
+    if (test_sanitized())
+        skip();
     demo_on_seed(3); // reached: 0.9978 / 0.9982 / 0.9992, calibrated 0.987 / 0.962 / 0.939
 }
 

@@ -184,9 +184,17 @@ static void calibrated_model_hits_4_and_7m(void **s)
 {
     (void)s;
     assert_int_equal(test_cli_run("demo --out $D/demo"), 0);
-    assert_int_equal(test_cli_run("throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
-                                  "--params $D/demo/params_calibrated.json --target-distance 4,7 "
-                                  "--out $D/t4"), 0);
+    // Under the sanitizers the 4 m target only: 7 m takes the burst search's
+    // ~1 900 throws (the plain run checks both).
+    const int n_targets = test_sanitized() ? 1 : 2;
+    assert_int_equal(test_cli_run(n_targets == 1
+                                      ? "throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                                        "--params $D/demo/params_calibrated.json --target-distance 4 "
+                                        "--out $D/t4"
+                                      : "throw --synergies $D/demo/W.csv --coeffs $D/demo/C_adapted.csv "
+                                        "--params $D/demo/params_calibrated.json --target-distance 4,7 "
+                                        "--out $D/t4"),
+                     0);
     char p[512];
     snprintf(p, sizeof p, "%s/t4/report.json", test_dir);
     json_object *o = json_object_from_file(p), *v, *t;
@@ -194,9 +202,9 @@ static void calibrated_model_hits_4_and_7m(void **s)
     assert_true(json_object_object_get_ex(o, "model", &v));
     assert_string_equal(json_object_get_string(v), "calibrated");
     assert_true(json_object_object_get_ex(o, "targets_hit", &v));
-    assert_int_equal(json_object_get_int(v), 2);
+    assert_int_equal(json_object_get_int(v), n_targets);
     assert_true(json_object_object_get_ex(o, "targets", &t));
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < n_targets; i++) {
         json_object *ti = json_object_array_get_idx(t, (size_t)i);
         assert_true(json_object_object_get_ex(ti, "landing_error_m", &v));
         double e = json_object_get_double(v);
