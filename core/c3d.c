@@ -230,29 +230,30 @@ static double param_num_at(const msyn_c3d *c, const char *g, const char *n, long
     return def;
 }
 
-// Label i of the char array NAME, NAME2, ... (first dimension = width), or "" if absent.
-static void param_label_at(const msyn_c3d *c, const char *g, const char *n, long i, char *out)
+// Labels 0..count-1 of the char array NAME, NAME2, ... (first dimension =
+// width) into out, "" where absent: one pass over the continuation parameters.
+static void param_labels(const msyn_c3d *c, const char *g, const char *n, long count,
+                         char (*out)[MSYN_C3D_LABEL])
 {
     char nm[MSYN_C3D_NAME + 8];
-    out[0] = '\0';
-    for (int k = 1; k < 100; k++) {
+    long i = 0;
+    for (int k = 1; k < 100 && i < count; k++) {
         if (k == 1)
             snprintf(nm, sizeof nm, "%s", n);
         else
             snprintf(nm, sizeof nm, "%s%d", n, k);
         const msyn_c3d_param *p = msyn_c3d_param_find(c, g, nm);
         if (!p || !p->text)
-            return;
+            break;
         long w = p->n_dims >= 1 ? p->dims[0] : p->count;
         long rows = w > 0 ? p->count / w : 0;
         if (p->n_dims <= 1)
             rows = p->count > 0 ? 1 : 0;
-        if (i < rows) {
-            label_copy(out, MSYN_C3D_LABEL, p->text + i * w, (size_t)w);
-            return;
-        }
-        i -= rows;
+        for (long r = 0; r < rows && i < count; r++, i++)
+            label_copy(out[i], MSYN_C3D_LABEL, p->text + r * w, (size_t)w);
     }
+    for (; i < count; i++)
+        out[i][0] = '\0';
 }
 
 // --- header, data, events ------------------------------------------------
@@ -332,18 +333,17 @@ static int read_labels(msyn_c3d *c, char *err, size_t n)
     c->analog_units = calloc((size_t)c->n_analog + 1, sizeof *c->analog_units);
     if (!c->point_label || !c->analog_label || !c->analog_units)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
-    for (int p = 0; p < c->n_points; p++) {
-        param_label_at(c, "POINT", "LABELS", p, c->point_label[p]);
+    param_labels(c, "POINT", "LABELS", c->n_points, c->point_label);
+    for (int p = 0; p < c->n_points; p++)
         if (!c->point_label[p][0])
             snprintf(c->point_label[p], MSYN_C3D_LABEL, "point%d", p + 1);
-    }
-    for (int a = 0; a < c->n_analog; a++) {
-        param_label_at(c, "ANALOG", "LABELS", a, c->analog_label[a]);
+    param_labels(c, "ANALOG", "LABELS", c->n_analog, c->analog_label);
+    param_labels(c, "ANALOG", "UNITS", c->n_analog, c->analog_units);
+    for (int a = 0; a < c->n_analog; a++)
         if (!c->analog_label[a][0])
             snprintf(c->analog_label[a], MSYN_C3D_LABEL, "analog%d", a + 1);
-        param_label_at(c, "ANALOG", "UNITS", a, c->analog_units[a]);
-    }
-    param_label_at(c, "POINT", "UNITS", 0, c->point_units);
+    char (*units)[MSYN_C3D_LABEL] = (char (*)[MSYN_C3D_LABEL])c->point_units;
+    param_labels(c, "POINT", "UNITS", 1, units);
     return 0;
 }
 
@@ -411,17 +411,25 @@ static int read_events(reader *r, msyn_c3d *c)
     if (!c->event)
         return msyn_fail(r->err, r->n, MSYN_ENOMEM, "out of memory");
     c->n_events = ne;
+    char (*label)[MSYN_C3D_LABEL] = from_group ? calloc(2 * (size_t)ne + 1, sizeof *label) : 0;
+    if (from_group && !label)
+        return msyn_fail(r->err, r->n, MSYN_ENOMEM, "out of memory");
+    if (from_group) {
+        param_labels(c, "EVENT", "LABELS", ne, label);
+        param_labels(c, "EVENT", "CONTEXTS", ne, label + ne);
+    }
     for (int i = 0; i < ne; i++) {
         msyn_c3d_event *e = &c->event[i];
         if (from_group) {
             e->time = t->num[2 * i] * 60 + t->num[2 * i + 1];
-            param_label_at(c, "EVENT", "LABELS", i, e->label);
-            param_label_at(c, "EVENT", "CONTEXTS", i, e->context);
+            memcpy(e->label, label[i], sizeof e->label);
+            memcpy(e->context, label[ne + i], sizeof e->context);
         } else {
             e->time = f32(r, 304 + 4 * (size_t)i);
             label_copy(e->label, sizeof e->label, (const char *)r->d + 396 + 4 * i, 4);
         }
     }
+    free(label);
     return 0;
 }
 

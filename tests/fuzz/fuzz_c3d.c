@@ -27,11 +27,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (invalid)
                 FUZZ_CHECK(isnan(c.points[3 * i]));
         }
-        for (int p = 0; p < c.n_points; p++)
+        // Look-ups are linear: check the first LOOKUPS labels of each kind, not
+        // all of them (a file of 30 000 channels would make this quadratic).
+        enum { LOOKUPS = 64 };
+        for (int p = 0; p < c.n_points && p < LOOKUPS; p++)
             FUZZ_CHECK(msyn_c3d_find_point(&c, c.point_label[p]) >= 0);
-        for (int a = 0; a < c.n_analog; a++)
+        for (int a = 0; a < c.n_analog && a < LOOKUPS; a++)
             FUZZ_CHECK(msyn_c3d_find_analog(&c, c.analog_label[a]) >= 0);
-        for (int i = 0; i < c.n_params; i++)
+        for (int i = 0; i < c.n_params && i < LOOKUPS; i++)
             FUZZ_CHECK(msyn_c3d_param_find(&c, c.param[i].group, c.param[i].name) != NULL);
         if (c.n_points > 0) {
             double *xyz = malloc(sizeof(double) * 3 * nf);
