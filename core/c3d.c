@@ -209,25 +209,26 @@ static double param_num(const msyn_c3d *c, const char *g, const char *n, double 
     return p && p->num && p->count > 0 ? p->num[0] : def;
 }
 
-// Element i of NAME, NAME2, NAME3, ... taken together (numeric), or def.
-static double param_num_at(const msyn_c3d *c, const char *g, const char *n, long i, double def)
+// Elements 0..count-1 of NAME, NAME2, NAME3, ... taken together (numeric) into
+// out, def where absent: one pass over the continuation parameters.
+static void param_nums(const msyn_c3d *c, const char *g, const char *n, long count, double def,
+                       double *out)
 {
     char nm[MSYN_C3D_NAME + 8];
-    for (int k = 1; k < 100; k++) {
+    long i = 0;
+    for (int k = 1; k < 100 && i < count; k++) {
         if (k == 1)
             snprintf(nm, sizeof nm, "%s", n);
         else
             snprintf(nm, sizeof nm, "%s%d", n, k);
         const msyn_c3d_param *p = msyn_c3d_param_find(c, g, nm);
-        if (!p)
-            return def;
-        if (!p->num)
-            return def;
-        if (i < p->count)
-            return p->num[i];
-        i -= p->count;
+        if (!p || !p->num)
+            break;
+        for (long e = 0; e < p->count && i < count; e++, i++)
+            out[i] = p->num[e];
     }
-    return def;
+    for (; i < count; i++)
+        out[i] = def;
 }
 
 // Labels 0..count-1 of the char array NAME, NAME2, ... (first dimension =
@@ -365,9 +366,10 @@ static int read_data(reader *r, msyn_c3d *c, size_t off)
     double *asc = malloc(sizeof(double) * (na + 1)), *aoff = malloc(sizeof(double) * (na + 1));
     if (!asc || !aoff)
         return free(asc), free(aoff), msyn_fail(r->err, r->n, MSYN_ENOMEM, "out of memory");
+    param_nums(c, "ANALOG", "SCALE", (long)na, 1.0, asc);
+    param_nums(c, "ANALOG", "OFFSET", (long)na, 0.0, aoff);
     for (size_t a = 0; a < na; a++) {
-        asc[a] = param_num_at(c, "ANALOG", "SCALE", (long)a, 1.0) * gen;
-        aoff[a] = param_num_at(c, "ANALOG", "OFFSET", (long)a, 0.0);
+        asc[a] *= gen;
         if (is_unsigned && aoff[a] < 0)
             aoff[a] += 65536; // an unsigned offset stored in a signed word
     }
