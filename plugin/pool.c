@@ -10,8 +10,14 @@
 #include "errors.h"
 #include "ode_world.h"
 
+typedef struct worker_arg {
+    struct msyn_pool *pool;
+    int worker;
+} worker_arg;
+
 struct msyn_pool {
     int threads;
+    worker_arg *arg; // one per worker thread, owned by the pool (never freed by a worker)
     pthread_t *tid;
     pthread_mutex_t lock;
     pthread_cond_t start, done;
@@ -24,10 +30,6 @@ struct msyn_pool {
     int busy; // workers (other than the caller) still inside this run
 };
 
-typedef struct worker_arg {
-    msyn_pool *pool;
-    int worker;
-} worker_arg;
 
 int msyn_pool_default_threads(void)
 {
@@ -50,8 +52,7 @@ static void take_jobs(msyn_pool *p, int worker)
 
 static void *worker_main(void *arg)
 {
-    worker_arg a = *(worker_arg *)arg;
-    free(arg);
+    worker_arg a = *(const worker_arg *)arg;
     msyn_pool *p = a.pool;
     msyn_ode_thread_init();
     pthread_mutex_lock(&p->lock);
@@ -76,10 +77,12 @@ msyn_pool *msyn_pool_create(int threads, char *err, size_t n)
     if (threads <= 0)
         threads = msyn_pool_default_threads();
     msyn_pool *p = calloc(1, sizeof *p);
-    if (!p || (threads > 1 && !(p->tid = calloc((size_t)threads - 1, sizeof *p->tid))) ||
+    if (!p ||
+        (threads > 1 && (!(p->tid = calloc((size_t)threads - 1, sizeof *p->tid)) ||
+                         !(p->arg = calloc((size_t)threads - 1, sizeof *p->arg)))) ||
         msyn_ode_init() != 0) {
         if (p)
-            free(p->tid);
+            free(p->tid), free(p->arg);
         free(p);
         msyn_fail(err, n, MSYN_ENOMEM, "thread pool: out of memory");
         return 0;
@@ -89,13 +92,10 @@ msyn_pool *msyn_pool_create(int threads, char *err, size_t n)
     pthread_cond_init(&p->start, 0);
     pthread_cond_init(&p->done, 0);
     for (int w = 1; w < threads; w++) {
-        worker_arg *a = malloc(sizeof *a);
-        if (a) {
-            a->pool = p;
-            a->worker = w;
-        }
-        if (!a || pthread_create(&p->tid[w - 1], 0, worker_main, a) != 0) {
-            free(a);
+        worker_arg *a = &p->arg[w - 1];
+        a->pool = p;
+        a->worker = w;
+        if (pthread_create(&p->tid[w - 1], 0, worker_main, a) != 0) {
             msyn_pool_destroy(p);
             msyn_fail(err, n, MSYN_ENOMEM, "thread pool: cannot start thread %d of %d", w + 1,
                       threads);
@@ -120,6 +120,7 @@ void msyn_pool_destroy(msyn_pool *p)
     pthread_cond_destroy(&p->done);
     pthread_mutex_destroy(&p->lock);
     free(p->tid);
+    free(p->arg);
     free(p);
     msyn_ode_close();
 }
