@@ -209,19 +209,26 @@ static double param_num(const msyn_c3d *c, const char *g, const char *n, double 
     return p && p->num && p->count > 0 ? p->num[0] : def;
 }
 
+// Part k (1, 2, ...) of the parameter NAME continued as NAME2, NAME3, ..., or NULL.
+static const msyn_c3d_param *param_continuation(const msyn_c3d *c, const char *g, const char *n,
+                                                int k)
+{
+    char nm[MSYN_C3D_NAME + 8];
+    if (k == 1)
+        snprintf(nm, sizeof nm, "%s", n);
+    else
+        snprintf(nm, sizeof nm, "%s%d", n, k);
+    return msyn_c3d_param_find(c, g, nm);
+}
+
 // Elements 0..count-1 of NAME, NAME2, NAME3, ... taken together (numeric) into
 // out, def where absent: one pass over the continuation parameters.
 static void param_nums(const msyn_c3d *c, const char *g, const char *n, long count, double def,
                        double *out)
 {
-    char nm[MSYN_C3D_NAME + 8];
     long i = 0;
     for (int k = 1; k < 100 && i < count; k++) {
-        if (k == 1)
-            snprintf(nm, sizeof nm, "%s", n);
-        else
-            snprintf(nm, sizeof nm, "%s%d", n, k);
-        const msyn_c3d_param *p = msyn_c3d_param_find(c, g, nm);
+        const msyn_c3d_param *p = param_continuation(c, g, n, k);
         if (!p || !p->num)
             break;
         for (long e = 0; e < p->count && i < count; e++, i++)
@@ -236,14 +243,9 @@ static void param_nums(const msyn_c3d *c, const char *g, const char *n, long cou
 static void param_labels(const msyn_c3d *c, const char *g, const char *n, long count,
                          char (*out)[MSYN_C3D_LABEL])
 {
-    char nm[MSYN_C3D_NAME + 8];
     long i = 0;
     for (int k = 1; k < 100 && i < count; k++) {
-        if (k == 1)
-            snprintf(nm, sizeof nm, "%s", n);
-        else
-            snprintf(nm, sizeof nm, "%s%d", n, k);
-        const msyn_c3d_param *p = msyn_c3d_param_find(c, g, nm);
+        const msyn_c3d_param *p = param_continuation(c, g, n, k);
         if (!p || !p->text)
             break;
         long w = p->n_dims >= 1 ? p->dims[0] : p->count;
