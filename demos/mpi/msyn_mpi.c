@@ -12,7 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static int rank, dead_workers; // this process's rank; workers lost (rank 0)
+static int rank, dead_workers; // this process's rank; workers lost (on a worker: 1 if any)
 
 // Every rank runs this; rank 0's report lines on stderr.
 static int run_mpi(msyn_batch_ctx *ctx, int threads)
@@ -62,11 +62,12 @@ int main(int argc, char **argv)
                      ? MSYN_EXIT_OK : MSYN_EXIT_BAD_INPUT;
     }
     fflush(stdout), fflush(stderr);
-    // MPI_Finalize waits for every rank, a dead one too: with everything
-    // written, rank 0 leaves without it (under --enable-recovery, mpirun's own
-    // status is 0 whatever the ranks return; summary.json's n_failed tells)
-    if (rank == 0 && dead_workers)
-        _exit(status);
+    // MPI_Finalize waits for every rank, a dead one too: after a death, with
+    // everything written, every rank leaves without it (under
+    // --enable-recovery, mpirun's own status is 0 whatever the ranks return;
+    // summary.json's n_failed tells)
+    if (dead_workers)
+        _exit(rank == 0 ? status : 0);
     MPI_Finalize();
     return rank == 0 ? status : 0;
 }

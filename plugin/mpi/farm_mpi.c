@@ -9,7 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
-enum { TAG_JOB = 1, TAG_BEAT = 2, TAG_RESULT = 3, TAG_BYE = 4 };
+enum { TAG_JOB = 1, TAG_BEAT = 2, TAG_RESULT = 3, TAG_BYE = 4, TAG_VERDICT = 5 };
 
 static double now(void)
 {
@@ -57,7 +57,10 @@ static void send_result(size_t job, int ok, const unsigned char *bytes, size_t l
         free(msg);
 }
 
-static void worker(const msyn_farm *farm)
+// Runs jobs until told to stop (a negative job), says goodbye and waits for
+// rank 0's verdict: 1 if some rank died (the caller must not wait in
+// MPI_Finalize then), else 0.
+static int worker(const msyn_farm *farm)
 {
     for (;;) {
         int64_t job;
@@ -65,7 +68,9 @@ static void worker(const msyn_farm *farm)
         if (job < 0) {
             char bye = 0;
             MPI_Send(&bye, 1, MPI_BYTE, 0, TAG_BYE, MPI_COMM_WORLD);
-            return;
+            int64_t orphaned;
+            MPI_Recv(&orphaned, 1, MPI_INT64_T, 0, TAG_VERDICT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            return orphaned != 0;
         }
         running r = {.farm = farm, .job = (size_t)job};
         pthread_mutex_init(&r.lock, NULL);
@@ -251,6 +256,12 @@ static int lead(root *s)
                 fprintf(stderr, "msyn-mpi: MPI rank %d died (no goodbye within %.0f s), idle\n", w,
                         s->opt->dead_after_s);
         }
+    // the verdict to those that said goodbye: after a death nobody may wait
+    // in MPI_Finalize (it would wait for the dead rank for ever)
+    int64_t orphaned = s->report->dead_workers > 0;
+    for (int w = 1; w < s->ranks; w++)
+        if (s->alive[w] == 1)
+            MPI_Send(&orphaned, 1, MPI_INT64_T, w, TAG_VERDICT, MPI_COMM_WORLD);
     return s->rc;
 }
 
@@ -263,7 +274,7 @@ int msyn_farm_mpi(const size_t *todo, size_t n, const msyn_farm *farm,
     memset(report, 0, sizeof *report);
     report->ranks = ranks;
     if (rank != 0) {
-        worker(farm);
+        report->dead_workers = worker(farm); // 1: some rank died (which, rank 0 knows)
         return 0;
     }
     if (ranks == 1)

@@ -8,9 +8,11 @@
 // another worker (a second loss marks it failed), and runs what is left itself
 // if no worker is left, so it never waits on a dead rank. At the end each
 // live worker is stopped and says goodbye; one that does not within
-// dead_after_s is counted dead (the caller should then end the run with
-// MPI_Abort rather than wait in MPI_Finalize; mpirun needs --enable-recovery
-// to let the other ranks live on after one died). Call between
+// dead_after_s is counted dead. After a death MPI_Finalize would wait for the
+// dead rank for ever: every rank's report then has dead_workers > 0 (on a
+// worker: 1) and the caller must leave without MPI_Finalize (_exit once its
+// outputs are written); mpirun needs --enable-recovery to let the other ranks
+// live on after one died. Call between
 // MPI_Init_thread (MPI_THREAD_FUNNELED at least) and MPI_Finalize, on every rank.
 #ifndef MSYN_FARM_MPI_H
 #define MSYN_FARM_MPI_H
@@ -28,7 +30,7 @@ typedef struct msyn_farm_mpi_options {
 /// What an MPI farm run saw (rank 0).
 typedef struct msyn_farm_mpi_report {
     int ranks;          ///< MPI_COMM_WORLD's size
-    int dead_workers;   ///< workers taken as dead
+    int dead_workers;   ///< workers taken as dead (on a worker: 1 if any was, else 0)
     int reissued;       ///< jobs handed out again
 } msyn_farm_mpi_report;
 

@@ -134,8 +134,11 @@ static void test_mpi_dead_worker(void **state)
         pid = access(out, F_OK) == 0 ? find_rank(1, out) : -1;
     }
     assert_true(pid > 0);
-    usleep(1000000);
-    assert_int_equal(kill(pid, SIGKILL), 0);
+    // rank 0 hands rank 1 its first job (s2, about 2 s) as soon as it has made
+    // the output folder: 0.3 s in, rank 1 is inside that job
+    usleep(300000);
+    if (kill(pid, SIGKILL))
+        fail_msg("rank 1 (pid %d) was gone before it could be killed", (int)pid);
     int i = 0;
     for (; i < 3000 && access(done, F_OK); i++) // 5 min at most: rank 0 must not hang
         usleep(100000);
