@@ -47,6 +47,7 @@ MSYN_END_DECLS
 #include "contact.h"
 #include "farm.h"
 #include "gltf_export.h"
+#include "hand_load.h"
 #include "kinematic_drive.h"
 #include "muscle_layer.h"
 #include "ode_world.h"
