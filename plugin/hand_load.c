@@ -7,8 +7,8 @@
 struct msyn_hand_load {
     msyn_hand_load_def def;
     dBodyID body;
-    dJointID weld;
-    int held, done; // in hand; put down already (taken once per rollout)
+    dJointID weld; // always attached; enabled while held
+    msyn_hand_load_phase phase;
 };
 
 static int check(const msyn_hand_load_def *d, char *err, size_t n)
@@ -38,6 +38,26 @@ static void set_mass(msyn_hand_load *l)
     dBodySetMass(l->body, &m);
 }
 
+// The weld's relative pose made in a canonical place, holder at the origin
+// unrotated and the load at the offset, so it is exactly the offset and no
+// rotation whatever the holder's pose; the holder is put back as it was.
+static void weld(msyn_hand_load *l)
+{
+    dBodyID h = l->def.holder;
+    const double *o = l->def.offset;
+    const dReal *hp = dBodyGetPosition(h), *hq = dBodyGetQuaternion(h);
+    double p[3] = {hp[0], hp[1], hp[2]};
+    dQuaternion q = {hq[0], hq[1], hq[2], hq[3]}, one = {1, 0, 0, 0};
+    dBodySetPosition(h, 0, 0, 0);
+    dBodySetQuaternion(h, one);
+    dBodySetPosition(l->body, o[0], o[1], o[2]);
+    dBodySetQuaternion(l->body, one);
+    dJointAttach(l->weld, l->body, h);
+    dJointSetFixed(l->weld);
+    dBodySetPosition(h, p[0], p[1], p[2]);
+    dBodySetQuaternion(h, q);
+}
+
 msyn_hand_load *msyn_hand_load_create(dWorldID world, const msyn_hand_load_def *def, char *err,
                                       size_t n)
 {
@@ -56,12 +76,12 @@ msyn_hand_load *msyn_hand_load_create(dWorldID world, const msyn_hand_load_def *
     l->body = dBodyCreate(world);
     l->weld = dJointCreateFixed(world, 0);
     set_mass(l);
-    dBodySetGravityMode(l->body, 1);
-    msyn_hand_load_reset(l);
+    weld(l);
+    msyn_hand_load_set_phase(l, MSYN_LOAD_BEFORE);
     return l;
 }
 
-// In hand: at the offset, moving as that point of the holder, then welded.
+// In hand: at the offset, turned as the holder, moving as that point of it.
 static void take(msyn_hand_load *l)
 {
     dBodyID h = l->def.holder;
@@ -69,29 +89,35 @@ static void take(msyn_hand_load *l)
     dVector3 p, v;
     dBodyGetRelPointPos(h, o[0], o[1], o[2], p);
     dBodyGetRelPointVel(h, o[0], o[1], o[2], v);
-    const double *w = dBodyGetAngularVel(h);
+    const dReal *w = dBodyGetAngularVel(h);
     dBodySetPosition(l->body, p[0], p[1], p[2]);
     dBodySetQuaternion(l->body, dBodyGetQuaternion(h));
     dBodySetLinearVel(l->body, v[0], v[1], v[2]);
     dBodySetAngularVel(l->body, w[0], w[1], w[2]);
-    dBodyEnable(l->body);
-    dJointAttach(l->weld, l->body, h);
-    dJointSetFixed(l->weld);
-    dJointEnable(l->weld);
-    l->held = 1;
+    msyn_hand_load_set_phase(l, MSYN_LOAD_HELD);
 }
 
 void msyn_hand_load_update(msyn_hand_load *l, double t)
 {
-    if (!l->held && !l->done && t >= l->def.t_on && t < l->def.t_off)
+    if (l->phase == MSYN_LOAD_BEFORE && t >= l->def.t_on && t < l->def.t_off)
         take(l);
-    else if (l->held && t >= l->def.t_off) {
-        msyn_hand_load_reset(l);
-        l->done = 1;
-    }
+    else if (l->phase != MSYN_LOAD_DOWN && t >= l->def.t_off)
+        msyn_hand_load_set_phase(l, MSYN_LOAD_DOWN);
 }
 
-int msyn_hand_load_held(const msyn_hand_load *l) { return l->held; }
+msyn_hand_load_phase msyn_hand_load_get_phase(const msyn_hand_load *l) { return l->phase; }
+
+void msyn_hand_load_set_phase(msyn_hand_load *l, msyn_hand_load_phase phase)
+{
+    if (phase == MSYN_LOAD_HELD) {
+        dBodyEnable(l->body);
+        dJointEnable(l->weld);
+    } else {
+        dJointDisable(l->weld);
+        dBodyDisable(l->body);
+    }
+    l->phase = phase;
+}
 
 int msyn_hand_load_set_mass(msyn_hand_load *l, double mass, char *err, size_t n)
 {
@@ -106,13 +132,12 @@ int msyn_hand_load_set_mass(msyn_hand_load *l, double mass, char *err, size_t n)
 
 void msyn_hand_load_reset(msyn_hand_load *l)
 {
-    dJointAttach(l->weld, 0, 0);
-    dJointDisable(l->weld);
     dBodySetLinearVel(l->body, 0, 0, 0);
     dBodySetAngularVel(l->body, 0, 0, 0);
-    dBodyDisable(l->body);
-    l->held = l->done = 0;
+    msyn_hand_load_set_phase(l, MSYN_LOAD_BEFORE);
 }
+
+const msyn_hand_load_def *msyn_hand_load_get_def(const msyn_hand_load *l) { return &l->def; }
 
 dBodyID msyn_hand_load_body(const msyn_hand_load *l) { return l->body; }
 

@@ -12,7 +12,11 @@
 // the hand moves) and put down at the first with t >= t_off.
 //
 // The mass can change between rollouts (a calibrated parameter):
-// msyn_hand_load_set_mass, then msyn_hand_load_reset before the rollout.
+// msyn_hand_load_set_mass, then msyn_hand_load_reset before the rollout. A
+// snapshot (plugin/snapshot.h) that lists msyn_hand_load_body restores the
+// load's motion; msyn_hand_load_set_phase then whether it is held. The weld
+// holds the load exactly at the offset, level with the holder's frame, however
+// late it is taken: two copies of a world (threads) weld alike.
 #ifndef MSYN_HAND_LOAD_H
 #define MSYN_HAND_LOAD_H
 
@@ -42,14 +46,27 @@ msyn_hand_load *msyn_hand_load_create(dWorldID world, const msyn_hand_load_def *
 /// Take the load in hand or put it down as t (the step's start time) says.
 void msyn_hand_load_update(msyn_hand_load *load, double t);
 
-/// 1 while the load is held, else 0.
-int msyn_hand_load_held(const msyn_hand_load *load);
+/// Where the load is in its window.
+typedef enum msyn_hand_load_phase {
+    MSYN_LOAD_BEFORE = 0, ///< not taken yet (out of the simulation)
+    MSYN_LOAD_HELD = 1,   ///< welded to the holder
+    MSYN_LOAD_DOWN = 2    ///< put down (out of the simulation)
+} msyn_hand_load_phase;
+
+msyn_hand_load_phase msyn_hand_load_get_phase(const msyn_hand_load *load);
+
+/// Put the load back in a phase it had in this rollout, after its body was
+/// restored from a snapshot taken then (the body is not moved).
+void msyn_hand_load_set_phase(msyn_hand_load *load, msyn_hand_load_phase phase);
 
 /// A new mass (kg, > 0, finite); 0 or MSYN_EINVAL with a message in err.
 int msyn_hand_load_set_mass(msyn_hand_load *load, double mass, char *err, size_t err_len);
 
 /// Out of the hand again, as before the first update (for the next rollout).
 void msyn_hand_load_reset(msyn_hand_load *load);
+
+/// The definition (the mass as last set).
+const msyn_hand_load_def *msyn_hand_load_get_def(const msyn_hand_load *load);
 
 /// The load's body (for drawing and export); owned by the load.
 dBodyID msyn_hand_load_body(const msyn_hand_load *load);

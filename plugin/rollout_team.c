@@ -72,6 +72,22 @@ static msyn_model *replica_model(const msyn_model *m, const msyn_skeleton *from,
     return r;
 }
 
+// The original's hand load, held by the same body of the replica skeleton.
+static msyn_hand_load *replica_load(const msyn_hand_load *l, const msyn_skeleton *from,
+                                    const msyn_skeleton *to, char *err, size_t n)
+{
+    msyn_hand_load_def d = *msyn_hand_load_get_def(l);
+    dBodyID holder = 0;
+    for (int b = 0; b < from->n_nodes && !holder; b++)
+        if (from->node_body[b] == d.holder)
+            holder = to->node_body[b];
+    if (!holder)
+        return msyn_fail(err, n, MSYN_EINVAL, "rollout team: the hand load's holder is not a "
+                         "body of the skeleton"), NULL;
+    d.holder = holder;
+    return msyn_hand_load_create(to->world, &d, err, n);
+}
+
 msyn_rollout_team *msyn_rollout_team_create(msyn_pool *pool, msyn_throw_sim *sim,
                                             msyn_model *model, msyn_state *state, char *err,
                                             size_t n)
@@ -88,8 +104,9 @@ msyn_rollout_team *msyn_rollout_team_create(msyn_pool *pool, msyn_throw_sim *sim
         t->worker = calloc((size_t)k, sizeof *t->worker);
         t->skeleton_ = calloc((size_t)k, sizeof *t->skeleton_);
         t->sim_ = calloc((size_t)k, sizeof *t->sim_);
+        t->load_ = calloc((size_t)k, sizeof *t->load_);
     }
-    if (!t || !t->worker || !t->skeleton_ || !t->sim_) {
+    if (!t || !t->worker || !t->skeleton_ || !t->sim_ || !t->load_) {
         msyn_rollout_team_destroy(t);
         msyn_fail(err, n, MSYN_ENOMEM, "rollout team: out of memory");
         return NULL;
@@ -103,6 +120,11 @@ msyn_rollout_team *msyn_rollout_team_create(msyn_pool *pool, msyn_throw_sim *sim
         t->skeleton_[w] = def.skeleton = replica_skeleton(sk, err, n);
         r->model = def.skeleton ? replica_model(model, sk, def.skeleton, err, n) : NULL;
         r->state = r->model ? msyn_state_create(r->model) : NULL;
+        if (r->state && def.load && !(t->load_[w] = def.load = replica_load(def.load, sk,
+                                                                              def.skeleton, err, n))) {
+            msyn_rollout_team_destroy(t);
+            return NULL;
+        }
         if (!r->state || msyn_throw_sim_init(&t->sim_[w], &def, r->model, err, n)) {
             if (r->model && !r->state)
                 msyn_fail(err, n, MSYN_ENOMEM, "rollout team: out of memory");
@@ -127,6 +149,10 @@ void msyn_rollout_team_sync(msyn_rollout_team *t)
         msyn_snapshot_copy(r->sim->start, o->sim->start);
         msyn_snapshot_copy(r->sim->scratch, o->sim->scratch);
         r->sim->saved_sample = o->sim->saved_sample;
+        r->sim->saved_load_phase = o->sim->saved_load_phase;
+        if (t->load_[w])
+            msyn_hand_load_set_mass(t->load_[w], msyn_hand_load_get_def(o->sim->def.load)->mass,
+                                    NULL, 0);
     }
 }
 
@@ -141,9 +167,12 @@ void msyn_rollout_team_destroy(msyn_rollout_team *t)
             msyn_state_destroy(t->worker[w].state);
             msyn_model_destroy(t->worker[w].model);
         }
+        if (t->load_) // before its world goes with the skeleton
+            msyn_hand_load_destroy(t->load_[w]);
         if (t->skeleton_)
             msyn_skeleton_destroy(t->skeleton_[w]);
     }
+    free(t->load_);
     free(t->worker);
     free(t->skeleton_);
     free(t->sim_);

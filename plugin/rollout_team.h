@@ -31,6 +31,7 @@ typedef struct msyn_rollout_team {
     msyn_rollout_worker *worker;
     msyn_skeleton **skeleton_;  ///< private: the replicas' skeletons (index 0 unused)
     msyn_throw_sim *sim_;       ///< private: the replicas' sims (index 0 unused)
+    msyn_hand_load **load_;     ///< private: the replicas' hand loads, if the sim has one
 } msyn_rollout_team;
 
 /// Replicas of (sim, model, state) for every thread of pool (the original's

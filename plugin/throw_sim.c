@@ -50,8 +50,17 @@ int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const ms
     sim->q = calloc((size_t)sk->n_dof, sizeof(double));
     sim->qd = calloc((size_t)sk->n_dof, sizeof(double));
     sim->q_lo = calloc((size_t)sk->n_dof, sizeof(double));
-    sim->start = msyn_snapshot_create(sk->node_body, sk->n_nodes, model);
-    sim->scratch = msyn_snapshot_create(sk->node_body, sk->n_nodes, model);
+    // the snapshots: every skeleton body, and the load's
+    dBodyID *bodies = malloc(sizeof(dBodyID) * (size_t)(sk->n_nodes + 1));
+    if (bodies) {
+        memcpy(bodies, sk->node_body, sizeof(dBodyID) * (size_t)sk->n_nodes);
+        int nb = sk->n_nodes;
+        if (def->load)
+            bodies[nb++] = msyn_hand_load_body(def->load);
+        sim->start = msyn_snapshot_create(bodies, nb, model);
+        sim->scratch = msyn_snapshot_create(bodies, nb, model);
+        free(bodies);
+    }
     if (!sim->q || !sim->qd || !sim->q_lo || !sim->start || !sim->scratch) {
         msyn_throw_sim_free(sim);
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
@@ -121,6 +130,8 @@ void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int driven[3])
         sim->qd[d->flexion_dof[j]] = msyn_start_rate(d->target + j, 3, d->n_target,
                                                      d->target_time[1] - d->target_time[0], 11);
     msyn_skeleton_set_pose(sk, sim->q, sim->qd);
+    if (d->load)
+        msyn_hand_load_reset(d->load);
     msyn_snapshot_save(sim->start, NULL);
     sim->sample = 0;
 }
@@ -129,6 +140,8 @@ void msyn_throw_sim_reset(msyn_throw_sim *sim, const msyn_model *model, msyn_sta
                           const double *c0, msyn_input_mode mode)
 {
     msyn_snapshot_restore(sim->start, NULL);
+    if (sim->def.load)
+        msyn_hand_load_reset(sim->def.load);
     msyn_state_reset(state);
     if (c0) { // start in the steady state of the first coefficients
         msyn_set_synergy_coeffs(model, state, c0, MSYN_INPUT_ACTIVATION);
@@ -147,6 +160,8 @@ int msyn_throw_sim_before_step(msyn_throw_sim *sim, const msyn_model *model, msy
     double t = d->target_time[k] + s * d->dt;
     targets(sim, k, t);
     msyn_skeleton_drive(d->skeleton, d->dt);
+    if (d->load)
+        msyn_hand_load_update(d->load, t);
     if (msyn_apply(model, state, d->dt))
         return MSYN_EDIVERGED;
     if (sim->before_step)
@@ -201,12 +216,16 @@ void msyn_throw_sim_save(msyn_throw_sim *sim, const msyn_state *state)
 {
     msyn_snapshot_save(sim->scratch, state);
     sim->saved_sample = sim->sample;
+    if (sim->def.load)
+        sim->saved_load_phase = msyn_hand_load_get_phase(sim->def.load);
 }
 
 void msyn_throw_sim_restore(msyn_throw_sim *sim, msyn_state *state)
 {
     msyn_snapshot_restore(sim->scratch, state);
     sim->sample = sim->saved_sample;
+    if (sim->def.load)
+        msyn_hand_load_set_phase(sim->def.load, sim->saved_load_phase);
 }
 
 int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double *tau)
@@ -221,6 +240,8 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
     // along q, stops off, and the motors' torques are what the muscles must give.
     msyn_throw_sim_set_driven(sim, all);
     msyn_snapshot_restore(sim->start, NULL);
+    if (d->load)
+        msyn_hand_load_reset(d->load);
     sim->cursor = sim->cursor_rate = 0;
     dJointFeedback fb[3];
     dJointFeedback *old[3];
@@ -242,6 +263,8 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
         for (int s = 0; s < sim->steps_per_sample; s++) {
             targets(sim, k, d->target_time[k] + s * d->dt);
             msyn_skeleton_drive(d->skeleton, d->dt);
+            if (d->load)
+                msyn_hand_load_update(d->load, d->target_time[k] + s * d->dt);
             for (int j = 0; j < 3; j++) { // dead-beat velocity servo, as for kinematic DOF
                 int dof = d->flexion_dof[j];
                 double v = sim->qd[dof] + (sim->q[dof] + sim->qd[dof] * d->dt -

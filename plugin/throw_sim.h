@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 #include "export.h"
+#include "hand_load.h"
 #include "muscle_layer.h"
 #include "simulation.h"
 #include "skeleton.h"
@@ -29,6 +30,9 @@ typedef struct msyn_throw_def {
     /// simulation step, at most (s): init uses msyn_control_step's choice,
     /// dt itself when it divides the control period (sim->def.dt holds it)
     double dt;
+    /// optional, borrowed: a load the hand holds over its window (taken and
+    /// put down at each rollout's step times, part of every snapshot)
+    msyn_hand_load *load;
 } msyn_throw_def;
 
 /// The simulation step for a control period (the target's sample period), so
@@ -55,6 +59,7 @@ typedef struct msyn_throw_sim {
     int muscle_driven[3];      ///< per flexion DOF: 1 muscle-driven, 0 follows q_d
     int sample;                ///< index of the target sample the world is at
     int saved_sample;          ///< sample of the scratch snapshot
+    msyn_hand_load_phase saved_load_phase; ///< and the load's phase then
     /// Optional hooks around every dWorldStep (e.g. a ball's collisions), set
     /// after init; before_step gets the step's start time. NULL for none.
     void (*before_step)(void *ctx, double t);

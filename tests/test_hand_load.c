@@ -1,7 +1,10 @@
 // The hand-held load against closed forms: a lever on a hinge held still by
 // its motor carries m g L more torque exactly while the load is held (and not
 // before or after its window); released from rest, its first step's angular
-// acceleration is the weight's torque over I_lever + m L^2 + 2/5 m r^2.
+// acceleration is the weight's torque over I_lever + m L^2 + 2/5 m r^2. In a
+// whole-throw simulation: the load repeats bit for bit across rollouts and
+// save/restore, and the torques the arm needs to hold still grow by the load's
+// weight times its lever about each flexion axis.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,9 +13,14 @@
 #include <math.h>
 #include <string.h>
 
+#include "arm_muscles.h"
 #include "errors.h"
 #include "hand_load.h"
 #include "ode_world.h"
+#include "pool.h"
+#include "rollout_team.h"
+#include "skeleton_table.h"
+#include "throw_sim.h"
 
 static const double g = 9.81, dt = 0.001;
 static const double lever_mass = 1.5, lever_com = 0.2; // kg; m from the hinge along +x
@@ -81,7 +89,7 @@ static void held_only_in_window_and_by_m_g_l(void **s)
     for (int k = 0; k < 500; k++) {
         double t = k * dt;
         msyn_hand_load_update(l, t);
-        assert_int_equal(msyn_hand_load_held(l), t >= 0.1 - 1e-12 && t < 0.3 - 1e-12);
+        assert_int_equal(msyn_hand_load_get_phase(l) == MSYN_LOAD_HELD, t >= 0.1 - 1e-12 && t < 0.3 - 1e-12);
         dWorldStep(r.world, dt);
         if (k == 90)
             before = hold_torque(&r);
@@ -129,9 +137,9 @@ static void reset_and_new_mass_for_the_next_rollout(void **s)
     rig_make(&r, 1);
     msyn_hand_load *l = load_make(&r, 0.0, 1.0);
     msyn_hand_load_update(l, 0.0);
-    assert_int_equal(msyn_hand_load_held(l), 1);
+    assert_int_equal(msyn_hand_load_get_phase(l), MSYN_LOAD_HELD);
     msyn_hand_load_reset(l);
-    assert_int_equal(msyn_hand_load_held(l), 0);
+    assert_int_equal(msyn_hand_load_get_phase(l), MSYN_LOAD_BEFORE);
     assert_false(dBodyIsEnabled(msyn_hand_load_body(l)));
     char err[200] = "";
     assert_int_equal(msyn_hand_load_set_mass(l, 0.5, err, sizeof err), 0);
@@ -169,6 +177,163 @@ static void bad_definitions_name_their_field(void **s)
     msyn_world_destroy(r.world, r.threading);
 }
 
+
+enum { T = 40 };
+typedef struct arm_rig {
+    msyn_skeleton *sk;
+    msyn_model *model;
+    msyn_state *st;
+    msyn_hand_load *load;
+    double time[T], target[3 * T], C[T];
+    msyn_throw_sim sim;
+} arm_rig;
+
+// The skeleton's right arm held at one pose (0.5, 1.2, 0.2 rad) with one
+// synergy, and a 1.5 kg load in the right hand from 0.1 to 0.25 s.
+static void arm_make(arm_rig *a)
+{
+    char err[256];
+    memset(a, 0, sizeof *a);
+    a->sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+    assert_non_null(a->sk);
+    dJointID hinge[3];
+    int dof[3];
+    for (int j = 0; j < 3; j++) {
+        hinge[j] = msyn_skeleton_hinge(a->sk, msyn_skeleton_flexion_dofs[j]);
+        dof[j] = msyn_skeleton_find_dof(a->sk, msyn_skeleton_flexion_dofs[j]);
+    }
+    msyn_muscle_def defs[MSYN_ARM_MUSCLES];
+    msyn_arm_muscle_defaults(defs, hinge);
+    static const double W[MSYN_ARM_MUSCLES] = {0.5, 0.2, 0.6, 0.3, 0.2, 0.3};
+    msyn_model_def md = msyn_default_model_def();
+    md.muscles = defs, md.n_muscles = MSYN_ARM_MUSCLES, md.synergies = W, md.n_synergies = 1;
+    a->model = msyn_model_create(&md, err, sizeof err);
+    assert_non_null(a->model);
+    a->st = msyn_state_create(a->model);
+    for (int k = 0; k < T; k++) {
+        a->time[k] = k * 0.01;
+        a->target[3 * k] = 0.5, a->target[3 * k + 1] = 1.2, a->target[3 * k + 2] = 0.2;
+        a->C[k] = 0.4 + 0.2 * sin(6.0 * a->time[k]);
+    }
+    int hand = msyn_skeleton_find_body(a->sk, "r_hand");
+    assert_true(hand >= 0);
+    msyn_hand_load_def ld = {.holder = a->sk->body[hand], .mass = 1.5, .radius = 0.08,
+                             .offset = {0, 0, -0.1}, .t_on = 0.1, .t_off = 0.25};
+    a->load = msyn_hand_load_create(a->sk->world, &ld, err, sizeof err);
+    assert_non_null(a->load);
+    msyn_throw_def def = {.skeleton = a->sk, .target_time = a->time, .target = a->target,
+                          .n_target = T, .dt = 0.002, .load = a->load};
+    memcpy(def.flexion_dof, dof, sizeof dof);
+    assert_int_equal(msyn_throw_sim_init(&a->sim, &def, a->model, err, sizeof err), 0);
+}
+
+static void arm_free(arm_rig *a)
+{
+    msyn_throw_sim_free(&a->sim);
+    msyn_hand_load_destroy(a->load);
+    msyn_state_destroy(a->st);
+    msyn_model_destroy(a->model);
+    msyn_skeleton_destroy(a->sk);
+}
+
+static void throw_sim_repeats_with_the_load(void **s)
+{
+    (void)s;
+    arm_rig a;
+    arm_make(&a);
+    double q1[3 * T], q2[3 * T], q3[3 * T];
+    assert_int_equal(msyn_throw_sim_run(&a.sim, a.model, a.st, a.C, MSYN_INPUT_ACTIVATION, q1), 0);
+    assert_int_equal(msyn_throw_sim_run(&a.sim, a.model, a.st, a.C, MSYN_INPUT_ACTIVATION, q2), 0);
+    assert_memory_equal(q1, q2, sizeof q1);
+    // save inside the window, run on past its end, restore, run again: the
+    // same as the run after the save (a save may move a quaternion's last bit)
+    msyn_throw_sim_reset(&a.sim, a.model, a.st, a.C, MSYN_INPUT_ACTIVATION);
+    memcpy(q3, q1, 3 * sizeof(double));
+    for (int k = 0; k + 1 < T; k++) {
+        if (k == 15)
+            msyn_throw_sim_save(&a.sim, a.st);
+        assert_int_equal(msyn_throw_sim_interval(&a.sim, a.model, a.st, a.C + k,
+                                                 MSYN_INPUT_ACTIVATION, q3 + 3 * (k + 1)), 0);
+    }
+    assert_int_equal(msyn_hand_load_get_phase(a.load), MSYN_LOAD_DOWN);
+    msyn_throw_sim_restore(&a.sim, a.st);
+    assert_int_equal(msyn_hand_load_get_phase(a.load), MSYN_LOAD_HELD);
+    memcpy(q2, q3, sizeof q2);
+    for (int k = 15; k + 1 < T; k++)
+        assert_int_equal(msyn_throw_sim_interval(&a.sim, a.model, a.st, a.C + k,
+                                                 MSYN_INPUT_ACTIVATION, q2 + 3 * (k + 1)), 0);
+    assert_memory_equal(q2, q3, sizeof q2);
+    assert_true(fabs(q3[3 * (T - 1)] - q1[3 * (T - 1)]) < 1e-9); // and next to the unsaved run
+    // and the load does something: without it the arm moves otherwise
+    assert_int_equal(msyn_hand_load_set_mass(a.load, 1e-3, NULL, 0), 0);
+    assert_int_equal(msyn_throw_sim_run(&a.sim, a.model, a.st, a.C, MSYN_INPUT_ACTIVATION, q2), 0);
+    assert_true(fabs(q2[3 * (T - 1) + 1] - q1[3 * (T - 1) + 1]) > 1e-3);
+    arm_free(&a);
+}
+
+static void required_torques_carry_the_weight(void **s)
+{
+    (void)s;
+    arm_rig a;
+    arm_make(&a);
+    double tau[2][3 * T];
+    for (int run = 0; run < 2; run++) {
+        assert_int_equal(msyn_hand_load_set_mass(a.load, run ? 1.5 : 1e-6, NULL, 0), 0);
+        assert_int_equal(msyn_throw_sim_required_torques(&a.sim, a.target, tau[run]), 0);
+    }
+    // at rest in the window (k = 20, t = 0.2 s): m g times the lever, from the
+    // load's centre and each flexion hinge's anchor and axis
+    const double *p = dBodyGetPosition(msyn_hand_load_body(a.load));
+    for (int j = 0; j < 3; j++) {
+        dJointID h = msyn_skeleton_hinge(a.sk, msyn_skeleton_flexion_dofs[j]);
+        dVector3 c, ax;
+        dJointGetHingeAnchor(h, c);
+        dJointGetHingeAxis(h, ax);
+        double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, f = -(1.5 - 1e-6) * 9.81;
+        double m[3] = {r[1] * f, -r[0] * f, 0}; // r x (0, 0, f)
+        double want = -(m[0] * ax[0] + m[1] * ax[1] + m[2] * ax[2]);
+        double got = tau[1][3 * 20 + j] - tau[0][3 * 20 + j];
+        assert_true(fabs(got - want) < 1e-3 * fabs(want) + 1e-6);
+        // and none before the window or after it
+        assert_true(fabs(tau[1][3 * 5 + j] - tau[0][3 * 5 + j]) < 1e-6);
+        assert_true(fabs(tau[1][3 * 35 + j] - tau[0][3 * 35 + j]) < 1e-6);
+    }
+    arm_free(&a);
+}
+
+// A replica of the sim (another thread's world) carries its own load, welded
+// alike: rollouts from the saved interval give the same bytes on both.
+static void rollout_team_replicas_carry_the_load(void **s)
+{
+    (void)s;
+    arm_rig a;
+    arm_make(&a);
+    char err[256];
+    msyn_pool *pool = msyn_pool_create(2, err, sizeof err);
+    assert_non_null(pool);
+    msyn_rollout_team *team = msyn_rollout_team_create(pool, &a.sim, a.model, a.st, err, sizeof err);
+    assert_non_null(team);
+    assert_int_equal(msyn_hand_load_set_mass(a.load, 2.5, NULL, 0), 0); // a calibrator's move
+    double q[2][3 * T];
+    msyn_throw_sim_reset(&a.sim, a.model, a.st, a.C, MSYN_INPUT_ACTIVATION);
+    for (int k = 0; k < 12; k++) // into the window (t_on = 0.1 s)
+        assert_int_equal(msyn_throw_sim_interval(&a.sim, a.model, a.st, a.C + k,
+                                                 MSYN_INPUT_ACTIVATION, q[0]), 0);
+    msyn_throw_sim_save(&a.sim, a.st);
+    msyn_rollout_team_sync(team);
+    for (int w = 0; w < 2; w++) {
+        msyn_rollout_worker *r = &team->worker[w];
+        msyn_throw_sim_restore(r->sim, r->state);
+        for (int k = 12; k + 1 < T; k++)
+            assert_int_equal(msyn_throw_sim_interval(r->sim, r->model, r->state, a.C + k,
+                                                     MSYN_INPUT_ACTIVATION, q[w] + 3 * k), 0);
+    }
+    assert_memory_equal(q[0] + 36, q[1] + 36, sizeof(double) * 3 * (T - 13));
+    msyn_rollout_team_destroy(team);
+    msyn_pool_destroy(pool);
+    arm_free(&a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -176,6 +341,9 @@ int main(void)
         cmocka_unit_test(first_step_acceleration_matches_inertia),
         cmocka_unit_test(reset_and_new_mass_for_the_next_rollout),
         cmocka_unit_test(bad_definitions_name_their_field),
+        cmocka_unit_test(throw_sim_repeats_with_the_load),
+        cmocka_unit_test(required_torques_carry_the_weight),
+        cmocka_unit_test(rollout_team_replicas_carry_the_load),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
