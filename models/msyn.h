@@ -30,6 +30,7 @@ MSYN_END_DECLS
 #include "isb_angles.h"
 #include "errors.h"
 #include "metrics.h"
+#include "motion_window.h"
 #include "musculotendon.h"
 #include "nmf.h"
 #include "resample.h"
