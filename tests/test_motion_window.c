@@ -65,8 +65,7 @@ static void real_box_lift(void **s)
     // an independent reading (a script over `msyn c3d --markers`: the median
     // central-difference speed of the 8 box markers) crosses 20 mm/s at 1.54 s
     // (lifted) and is last above it at 4.16 s, the window ending a frame later
-    // (let go: the box settles
-    // while the hand leaves it at about 4.05 s)
+    // (let go: the box settles while the hand leaves it at about 4.05 s)
     assert_true(fabs(on - 1.54) < 0.015);
     assert_true(fabs(off - 4.17) < 0.015);
     for (int m = 0; m < 8; m++)
