@@ -2,7 +2,10 @@
 // no pennation. The moment arm is constant, as in the paper, unless a slope s
 // is given: r(q) = r (1 + s (q - q_r)), whose integral gives the length
 // l_mt = l_mtr - r [(q - q_r) + s (q - q_r)^2 / 2] (a muscle whose leverage
-// changes over the range of motion). Plain numbers in, plain numbers out.
+// changes over the range of motion). A muscle crossing several DOF with a
+// polynomial moment arm per DOF (msyn_poly_moment_arm) has
+// l_mt = l_mtr - sum_j integral_{q_rj}^{q_j} r_j(q) dq, exact for a polynomial;
+// the muscle layer sums it (muscle_layer.h). Plain numbers in, plain numbers out.
 // The evaluation is inline definitions (C11; the external definitions are in
 // musculotendon.c): the muscle layer calls it per muscle per step.
 #ifndef MSYN_MUSCULOTENDON_H
@@ -65,6 +68,30 @@ inline double msyn_fiber_length(const msyn_mt_params *p, double q)
 inline double msyn_fiber_velocity(const msyn_mt_params *p, double q, double qdot)
 {
     return -msyn_moment_arm(p, q) * qdot;
+}
+
+/// Most terms of a moment-arm polynomial (degree 5).
+#define MSYN_MOMENT_ARM_TERMS 6
+
+/// A moment-arm polynomial r(q) = c[0] + c[1] q + ... + c[n-1] q^(n-1) (m), q in rad (Horner).
+inline double msyn_poly_moment_arm(const double *c, int n, double q)
+{
+    double r = 0.0;
+    for (int k = n - 1; k >= 0; k--)
+        r = r * q + c[k];
+    return r;
+}
+
+/// Its exact integral from q0 to q1 (m rad = m of musculotendon length):
+/// sum_k c[k] (q1^(k+1) - q0^(k+1)) / (k+1).
+inline double msyn_poly_moment_arm_integral(const double *c, int n, double q0, double q1)
+{
+    double a1 = 0.0, a0 = 0.0;
+    for (int k = n - 1; k >= 0; k--) {
+        a1 = a1 * q1 + c[k] / (k + 1);
+        a0 = a0 * q0 + c[k] / (k + 1);
+    }
+    return a1 * q1 - a0 * q0;
 }
 
 /// Fibre force F_m = [f_p + a f_l f_v] F0 (eq. 9) at length l_m, velocity dl_m/dt.

@@ -2,6 +2,7 @@
 #include "synergy.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -64,34 +65,165 @@ static int joint_axes(dJointID j)
     }
 }
 
+// The joint, axis and sign of one DOF a muscle acts on; what names it in messages.
+static int check_dof(const char *nm, const char *what, dJointID joint, int axis, int axis_sign,
+                     char *err, size_t n)
+{
+    if (!joint)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: %sjoint is null (a muscle needs at "
+                         "least one DOF)", nm, what);
+    int type = (int)dJointGetType(joint), n_axes = joint_axes(joint);
+    if (n_axes == 0 && type == dJointTypeAMotor)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: %sjoint is an AMotor in user mode, whose angles ODE does not "
+                         "compute; set dJointSetAMotorMode(joint, dAMotorEuler)", nm, what);
+    if (n_axes == 0)
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: %sjoint is not a hinge, universal or Euler-mode AMotor "
+                         "(ODE joint type %d)", nm, what, type);
+    if (!dJointGetBody(joint, 0) && !dJointGetBody(joint, 1))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: %sjoint is attached to no body", nm, what);
+    if (axis < 0 || axis >= n_axes)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: %saxis %d is outside 0..%d for a %s joint",
+                         nm, what, axis, n_axes - 1,
+                         type == dJointTypeHinge ? "hinge" : type == dJointTypeUniversal ? "universal"
+                                                                                        : "AMotor");
+    if (axis_sign != 1 && axis_sign != -1)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: %saxis_sign %d is not +1 or -1", nm, what,
+                         axis_sign);
+    return 0;
+}
+
+// A DOF's range in q = axis_sign * angle: the joint's stops for that axis,
+// [-pi, pi] where a stop is unset (ODE's default is +-dInfinity).
+static void dof_range(dJointID j, int axis, int sign, double *lo, double *hi)
+{
+    double a = -dInfinity, b = dInfinity;
+    switch (dJointGetType(j)) {
+    case dJointTypeHinge:
+        a = dJointGetHingeParam(j, dParamLoStop), b = dJointGetHingeParam(j, dParamHiStop);
+        break;
+    case dJointTypeUniversal:
+        a = dJointGetUniversalParam(j, dParamLoStop + dParamGroup * axis);
+        b = dJointGetUniversalParam(j, dParamHiStop + dParamGroup * axis);
+        break;
+    default:
+        a = dJointGetAMotorParam(j, dParamLoStop + dParamGroup * axis);
+        b = dJointGetAMotorParam(j, dParamHiStop + dParamGroup * axis);
+    }
+    a = fmax(a, -M_PI), b = fmin(b, M_PI);
+    if (a > b) // inverted stops (ODE ignores them): the whole turn
+        a = -M_PI, b = M_PI;
+    *lo = sign > 0 ? a : -b;
+    *hi = sign > 0 ? b : -a;
+}
+
+enum { SIGN_STEPS = 1024 };
+static const double R_ZERO = 1e-6; // m: a moment arm under a micrometre is none
+
+// Whether r(q) changes sign or comes within R_ZERO of 0 on [lo, hi]: r at
+// SIGN_STEPS + 1 even steps, and at every extremum (a sign change of r'
+// between steps, found by bisection), where a root of even order hides.
+static int sign_change(const double *c, int nc, double lo, double hi, double *where)
+{
+    double dc[MSYN_MOMENT_ARM_TERMS];
+    for (int k = 1; k < nc; k++)
+        dc[k - 1] = k * c[k];
+    double r0 = msyn_poly_moment_arm(c, nc, lo), d_prev = msyn_poly_moment_arm(dc, nc - 1, lo);
+    for (int i = 0; i <= SIGN_STEPS; i++) {
+        double q = lo + (hi - lo) * i / SIGN_STEPS, r = msyn_poly_moment_arm(c, nc, q);
+        *where = q;
+        if (fabs(r) < R_ZERO || (r > 0.0) != (r0 > 0.0))
+            return 1;
+        double d = msyn_poly_moment_arm(dc, nc - 1, q);
+        if (i > 0 && (d > 0.0) != (d_prev > 0.0)) { // an extremum in the last step
+            double a = q - (hi - lo) / SIGN_STEPS, b = q;
+            for (int it = 0; it < 60; it++) {
+                double m = 0.5 * (a + b);
+                if ((msyn_poly_moment_arm(dc, nc - 1, m) > 0.0) == (d_prev > 0.0))
+                    a = m;
+                else
+                    b = m;
+            }
+            double re = msyn_poly_moment_arm(c, nc, 0.5 * (a + b));
+            *where = 0.5 * (a + b);
+            if (fabs(re) < R_ZERO || (re > 0.0) != (r0 > 0.0))
+                return 1;
+        }
+        d_prev = d;
+    }
+    return 0;
+}
+
+static int check_arm(const char *nm, const msyn_moment_arm_def *a, int k, char *err, size_t n)
+{
+    char dof[MSYN_NAME_MAX + 24], what[sizeof dof + 24];
+    if (a->dof_name)
+        snprintf(dof, sizeof dof, "%.*s", MSYN_NAME_MAX, a->dof_name);
+    else
+        snprintf(dof, sizeof dof, "joint axis %d", a->axis);
+    snprintf(what, sizeof what, "arms[%d] (%s): ", k, dof);
+    int rc = check_dof(nm, what, a->joint, a->axis, a->axis_sign, err, n);
+    if (rc)
+        return rc;
+    if (a->n_coef < 1 || a->n_coef > MSYN_MOMENT_ARM_TERMS)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: %sn_coef %d is outside 1..%d", nm, what,
+                         a->n_coef, MSYN_MOMENT_ARM_TERMS);
+    for (int c = 0; c < a->n_coef; c++)
+        if (!isfinite(a->coef[c]))
+            return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: %scoef[%d] = %g is not finite", nm,
+                             what, c, a->coef[c]);
+    if (!isfinite(a->q_rest) || fabs(a->q_rest) > M_PI)
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: %sq_rest = %g rad is outside [-pi, pi]",
+                         nm, what, a->q_rest);
+    double lo, hi;
+    dof_range(a->joint, a->axis, a->axis_sign, &lo, &hi);
+    double where;
+    if (sign_change(a->coef, a->n_coef, lo, hi, &where))
+        return msyn_fail(err, n, MSYN_EINVAL,
+                         "muscle %s: moment arm on DOF %s changes sign (or vanishes) inside the "
+                         "joint's range [%g, %g] rad: r(%g) = %g m, r(%g) = %g m", nm, dof, lo, hi,
+                         lo, msyn_poly_moment_arm(a->coef, a->n_coef, lo), where,
+                         msyn_poly_moment_arm(a->coef, a->n_coef, where));
+    return 0;
+}
+
+// The musculotendon parameters the checks and the model hold: for a muscle
+// given arms, moment_arm and q_rest are its first arm's r(q_r) and q_r.
+static msyn_mt_params def_params(const msyn_muscle_def *m)
+{
+    msyn_mt_params p = msyn_muscle_def_params(m);
+    if (m->n_arms > 0) {
+        const msyn_moment_arm_def *a = &m->arms[0];
+        p.moment_arm = msyn_poly_moment_arm(a->coef, a->n_coef, a->q_rest);
+        p.moment_arm_slope = 0.0;
+        p.q_rest = a->q_rest;
+    }
+    return p;
+}
+
 static int check_muscle(const msyn_muscle_def *m, int i, char *err, size_t n)
 {
     const char *nm = m->name ? m->name : "?";
     if (!m->name || !m->name[0] || strlen(m->name) >= MSYN_NAME_MAX)
         return msyn_fail(err, n, MSYN_EINVAL, "muscle %d: name must have 1..%d characters", i,
                          MSYN_NAME_MAX - 1);
-    if (!m->joint)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint is null", nm);
-    int type = (int)dJointGetType(m->joint), n_axes = joint_axes(m->joint);
-    if (n_axes == 0 && type == dJointTypeAMotor)
-        return msyn_fail(err, n, MSYN_EINVAL,
-                         "muscle %s: joint is an AMotor in user mode, whose angles ODE does not "
-                         "compute; set dJointSetAMotorMode(joint, dAMotorEuler)", nm);
-    if (n_axes == 0)
-        return msyn_fail(err, n, MSYN_EINVAL,
-                         "muscle %s: joint is not a hinge, universal or Euler-mode AMotor "
-                         "(ODE joint type %d)", nm, type);
-    if (!dJointGetBody(m->joint, 0) && !dJointGetBody(m->joint, 1))
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint is attached to no body", nm);
-    if (m->axis < 0 || m->axis >= n_axes)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: axis %d is outside 0..%d for a %s joint",
-                         nm, m->axis, n_axes - 1,
-                         type == dJointTypeHinge ? "hinge" : type == dJointTypeUniversal ? "universal"
-                                                                                        : "AMotor");
-    if (m->axis_sign != 1 && m->axis_sign != -1)
-        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: axis_sign %d is not +1 or -1", nm,
-                         m->axis_sign);
-    msyn_mt_params p = msyn_muscle_def_params(m);
+    if (m->n_arms < 0 || (m->n_arms > 0 && !m->arms))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: n_arms = %d with %s arms (a muscle "
+                         "needs at least one DOF)", nm, m->n_arms, m->arms ? "" : "no");
+    int rc = 0;
+    if (m->n_arms == 0)
+        rc = check_dof(nm, "", m->joint, m->axis, m->axis_sign, err, n);
+    for (int k = 0; k < m->n_arms && !rc; k++) {
+        rc = check_arm(nm, &m->arms[k], k, err, n);
+        for (int j = 0; j < k && !rc; j++)
+            if (m->arms[j].joint == m->arms[k].joint && m->arms[j].axis == m->arms[k].axis)
+                rc = msyn_fail(err, n, MSYN_EINVAL, "muscle %s: arms[%d] and arms[%d] are the "
+                               "same DOF", nm, j, k);
+    }
+    if (rc)
+        return rc;
+    msyn_mt_params p = def_params(m);
     return msyn_mt_params_check(&p, nm, err, n);
 }
 
@@ -121,11 +253,37 @@ static int check_def(const msyn_model_def *d, char *err, size_t n)
     return 0;
 }
 
+// The index of DOF (joint, axis), registered (with its ODE joint) on first use.
+static int add_dof(msyn_model *m, dJointID joint, int axis)
+{
+    int j = 0;
+    while (j < m->n_joints && !(m->joints[j] == joint && m->joint_axis[j] == axis))
+        j++;
+    if (j < m->n_joints)
+        return j;
+    m->joints[j] = joint;
+    m->joint_axis[j] = axis;
+    m->n_joints++;
+    int g = 0;
+    while (g < m->n_ode_joints_ && m->ode_joints_[g].joint != joint)
+        g++;
+    struct msyn_ode_joint *o = &m->ode_joints_[g];
+    if (g == m->n_ode_joints_) {
+        m->n_ode_joints_++;
+        *o = (struct msyn_ode_joint){.joint = joint, .type = dJointGetType(joint),
+                                     .n_axes = joint_axes(joint), .dof = {-1, -1, -1}};
+    }
+    o->dof[axis] = j;
+    return j;
+}
+
 msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_len)
 {
     if (check_def(def, err, err_len))
         return NULL;
-    int n = def->n_muscles, k = def->n_synergies;
+    int n = def->n_muscles, k = def->n_synergies, na = 0;
+    for (int i = 0; i < n; i++)
+        na += def->muscles[i].n_arms > 0 ? def->muscles[i].n_arms : 1;
     msyn_model *m = calloc(1, sizeof *m);
     if (!m)
         return NULL;
@@ -137,12 +295,19 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
     m->axis = calloc((size_t)n, sizeof *m->axis);
     m->params = calloc((size_t)n, sizeof *m->params);
     m->W = k ? malloc(sizeof(double) * (size_t)(n * k)) : NULL;
-    m->joints = calloc((size_t)n, sizeof *m->joints);
-    m->joint_axis = calloc((size_t)n, sizeof *m->joint_axis);
+    m->joints = calloc((size_t)na, sizeof *m->joints);
+    m->joint_axis = calloc((size_t)na, sizeof *m->joint_axis);
     m->muscle_joint = calloc((size_t)n, sizeof *m->muscle_joint);
-    m->ode_joints_ = calloc((size_t)n, sizeof *m->ode_joints_);
+    m->ode_joints_ = calloc((size_t)na, sizeof *m->ode_joints_);
+    m->arm_start = calloc((size_t)n + 1, sizeof *m->arm_start);
+    m->arm_dof = calloc((size_t)na, sizeof *m->arm_dof);
+    m->arm_sign = calloc((size_t)na, sizeof *m->arm_sign);
+    m->arm_q_rest = calloc((size_t)na, sizeof *m->arm_q_rest);
+    m->arm_n_coef = calloc((size_t)na, sizeof *m->arm_n_coef);
+    m->arm_coef = calloc((size_t)na, sizeof *m->arm_coef);
     if (!m->name || !m->joint || !m->axis_sign || !m->axis || !m->params || (k && !m->W) ||
-        !m->joints || !m->joint_axis || !m->muscle_joint || !m->ode_joints_ ||
+        !m->joints || !m->joint_axis || !m->muscle_joint || !m->ode_joints_ || !m->arm_start ||
+        !m->arm_dof || !m->arm_sign || !m->arm_q_rest || !m->arm_n_coef || !m->arm_coef ||
         msyn_curve_tables_build(&m->tables)) {
         msyn_model_destroy(m);
         msyn_fail(err, err_len, MSYN_ENOMEM, "model: out of memory");
@@ -152,33 +317,33 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
     for (int i = 0; i < n; i++) {
         const msyn_muscle_def *d = &def->muscles[i];
         strcpy(m->name[i], d->name);
-        m->joint[i] = d->joint;
-        m->axis_sign[i] = d->axis_sign;
-        m->axis[i] = d->axis;
-        m->params[i] = msyn_muscle_def_params(d);
+        m->params[i] = def_params(d);
         m->params[i].tables = &m->tables;
+        m->arm_start[i] = m->n_arms;
         // several muscles per DOF and several DOF per joint: read each joint
         // once per step, add its axes' net torques in one call
-        int j = 0;
-        while (j < m->n_joints && !(m->joints[j] == d->joint && m->joint_axis[j] == d->axis))
-            j++;
-        if (j == m->n_joints) {
-            m->joints[j] = d->joint;
-            m->joint_axis[j] = d->axis;
-            m->n_joints++;
-            int g = 0;
-            while (g < m->n_ode_joints_ && m->ode_joints_[g].joint != d->joint)
-                g++;
-            struct msyn_ode_joint *o = &m->ode_joints_[g];
-            if (g == m->n_ode_joints_) {
-                m->n_ode_joints_++;
-                *o = (struct msyn_ode_joint){.joint = d->joint, .type = dJointGetType(d->joint),
-                                             .n_axes = joint_axes(d->joint), .dof = {-1, -1, -1}};
-            }
-            o->dof[d->axis] = j;
+        if (d->n_arms == 0) {
+            int a = m->n_arms++;
+            m->arm_dof[a] = add_dof(m, d->joint, d->axis);
+            m->arm_sign[a] = d->axis_sign;
+            m->arm_q_rest[a] = d->q_rest;
         }
-        m->muscle_joint[i] = j;
+        for (int r = 0; r < d->n_arms; r++) {
+            const msyn_moment_arm_def *ad = &d->arms[r];
+            int a = m->n_arms++;
+            m->arm_dof[a] = add_dof(m, ad->joint, ad->axis);
+            m->arm_sign[a] = ad->axis_sign;
+            m->arm_q_rest[a] = ad->q_rest;
+            m->arm_n_coef[a] = ad->n_coef;
+            memcpy(m->arm_coef[a], ad->coef, sizeof(double) * (size_t)ad->n_coef);
+        }
+        int first = m->arm_start[i];
+        m->joint[i] = m->joints[m->arm_dof[first]];
+        m->axis[i] = m->joint_axis[m->arm_dof[first]];
+        m->axis_sign[i] = m->arm_sign[first];
+        m->muscle_joint[i] = m->arm_dof[first];
     }
+    m->arm_start[n] = m->n_arms;
     if (k)
         memcpy(m->W, def->synergies, sizeof(double) * (size_t)(n * k));
     return m;
@@ -198,6 +363,12 @@ void msyn_model_destroy(msyn_model *m)
     free(m->joint_axis);
     free(m->muscle_joint);
     free(m->ode_joints_);
+    free(m->arm_start);
+    free(m->arm_dof);
+    free(m->arm_sign);
+    free(m->arm_q_rest);
+    free(m->arm_n_coef);
+    free(m->arm_coef);
     msyn_curve_tables_free(&m->tables);
     free(m);
 }
@@ -209,6 +380,13 @@ int msyn_model_set_params(msyn_model *m, int i, const msyn_mt_params *p, char *e
     int rc = msyn_mt_params_check(p, m->name[i], err, n);
     if (rc)
         return rc;
+    const msyn_mt_params *o = &m->params[i];
+    if (m->arm_n_coef[m->arm_start[i]] > 0 &&
+        (p->moment_arm != o->moment_arm || p->moment_arm_slope != o->moment_arm_slope ||
+         p->q_rest != o->q_rest))
+        return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: its moment arms are polynomials of its "
+                         "DOF (arms); moment_arm, moment_arm_slope and q_rest cannot change",
+                         m->name[i]);
     m->params[i] = *p;
     m->params[i].tables = &m->tables;
     return 0;
@@ -383,20 +561,44 @@ int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
     double *restrict q = s->q, *restrict qd = s->qdot, *restrict l_m = s->fiber_length,
                      *restrict dl_m = s->fiber_velocity, *restrict force = s->force,
                      *restrict torque = s->torque, *restrict net = s->joint_torque;
+    const int *restrict arm0 = m->arm_start, *restrict n_coef = m->arm_n_coef;
     for (int i = 0; i < n; i++) { // eqs. 3-7: DOF angle, fibre length and velocity
         double sg = sign[i];
         q[i] = sg * angle[dof[i]];
         qd[i] = sg * rate[dof[i]];
-        l_m[i] = msyn_fiber_length(&p[i], q[i]);
-        dl_m[i] = msyn_fiber_velocity(&p[i], q[i], qd[i]);
+        if (n_coef[arm0[i]] == 0) { // one DOF, constant or linear r
+            l_m[i] = msyn_fiber_length(&p[i], q[i]);
+            dl_m[i] = msyn_fiber_velocity(&p[i], q[i], qd[i]);
+            continue;
+        }
+        double shortening = 0.0, rate_sum = 0.0; // polynomial arms on their DOF
+        for (int a = arm0[i]; a < arm0[i + 1]; a++) {
+            double qa = m->arm_sign[a] * angle[m->arm_dof[a]];
+            shortening += msyn_poly_moment_arm_integral(m->arm_coef[a], n_coef[a],
+                                                        m->arm_q_rest[a], qa);
+            rate_sum += msyn_poly_moment_arm(m->arm_coef[a], n_coef[a], qa) * m->arm_sign[a] *
+                        rate[m->arm_dof[a]];
+        }
+        l_m[i] = p[i].l_rest - shortening;
+        dl_m[i] = -rate_sum;
     }
     for (int i = 0; i < n; i++) // eq. 9
         force[i] = msyn_muscle_force(&p[i], act[i], l_m[i], dl_m[i]);
-    for (int i = 0; i < n; i++) { // eq. 8
-        torque[i] = force[i] * msyn_moment_arm(&p[i], q[i]);
-        if (!isfinite(torque[i]))
-            return MSYN_EDIVERGED;
-        net[dof[i]] += sign[i] * torque[i];
+    for (int i = 0; i < n; i++) { // eq. 8, about every DOF the muscle crosses
+        if (n_coef[arm0[i]] == 0) {
+            torque[i] = force[i] * msyn_moment_arm(&p[i], q[i]);
+            if (!isfinite(torque[i]))
+                return MSYN_EDIVERGED;
+            net[dof[i]] += sign[i] * torque[i];
+            continue;
+        }
+        for (int a = arm0[i + 1] - 1; a >= arm0[i]; a--) { // ends on the first arm
+            double qa = m->arm_sign[a] * angle[m->arm_dof[a]];
+            torque[i] = force[i] * msyn_poly_moment_arm(m->arm_coef[a], n_coef[a], qa);
+            if (!isfinite(torque[i]))
+                return MSYN_EDIVERGED;
+            net[m->arm_dof[a]] += m->arm_sign[a] * torque[i];
+        }
     }
     for (int g = 0; g < ng; g++)
         add_joint_torques(&m->ode_joints_[g], s->joint_torque);

@@ -12,6 +12,17 @@
 // joint's axes in one call (dJointAddHingeTorque, dJointAddUniversalTorques or
 // dJointAddAMotorTorques), then advances activation dynamics over dt.
 //
+// Geometry. A muscle on one DOF (no arms): r(q) = r (1 + s (q - q_r)) and
+// l_mt = l_mtr - r [(q - q_r) + s (q - q_r)^2 / 2] (musculotendon.h). A muscle
+// given arms j = 1..K, each a polynomial r_j(q_j) on its own DOF:
+//   l_m     = l_mr - sum_j integral_{q_rj}^{q_j} r_j(q) dq   (exact, polynomial)
+//   dl_m/dt = - sum_j r_j(q_j) dq_j/dt
+//   tau_j   = F_m r_j(q_j) on every DOF j it crosses
+// F_m from l_m and dl_m/dt as eq. 9. At creation each r_j must keep one sign
+// over its DOF's range, the joint's stops (in q = axis_sign * angle; [-pi, pi]
+// where a stop is unset): checked at 1024 even steps, ends included, and at
+// every extremum of r_j between them; |r_j| < 1 um counts as a sign change.
+//
 // Angles per joint type (q = axis_sign * the ODE angle of the muscle's axis):
 //   hinge      dJointGetHingeAngle / dJointGetHingeAngleRate
 //   universal  dJointGetUniversalAngle1/2 / dJointGetUniversalAngle1Rate/2Rate
@@ -39,6 +50,18 @@ MSYN_BEGIN_DECLS
 
 #define MSYN_NAME_MAX 32
 
+/// One DOF a muscle crosses, with a moment arm that is a polynomial in that
+/// DOF's angle: r(q) = coef[0] + coef[1] q + ... (m, q in rad, + flexes).
+typedef struct msyn_moment_arm_def {
+    dJointID joint;       ///< host joint: hinge, universal or Euler-mode AMotor (borrowed)
+    int axis;             ///< which of the joint's angles, as msyn_muscle_def.axis
+    int axis_sign;        ///< +1 / -1, as msyn_muscle_def.axis_sign
+    double q_rest;        ///< this DOF's angle (rad) where the fibre length is l_rest, in [-pi, pi]
+    int n_coef;           ///< 1..MSYN_MOMENT_ARM_TERMS
+    double coef[MSYN_MOMENT_ARM_TERMS]; ///< r(q) coefficients; r must keep one sign within the joint's stops
+    const char *dof_name; ///< optional: names the DOF in messages (else "joint axis N")
+} msyn_moment_arm_def;
+
 /// One muscle: its host joint and axis, the sign of that axis, its parameters.
 typedef struct msyn_muscle_def {
     const char *name;      ///< unique, 1..31 characters
@@ -54,6 +77,11 @@ typedef struct msyn_muscle_def {
     double q_rest;         ///< rest angle (rad), in [-pi, pi]
     double v_max;          ///< max shortening velocity (l_opt/s), > 0
     msyn_curve_set curves; ///< curve family
+    /// Optional, the DOF the muscle crosses (a two-joint muscle has two): when
+    /// n_arms > 0, joint, axis, axis_sign, moment_arm, moment_arm_slope and
+    /// q_rest above are unused; 0 = the one DOF above (constant or linear r).
+    const msyn_moment_arm_def *arms;
+    int n_arms;
 } msyn_muscle_def;
 
 /// Everything a model is built from.
@@ -80,6 +108,16 @@ typedef struct msyn_model {
     int *joint_axis;         ///< the axis of each DOF on its joint
     int *muscle_joint;       ///< index of each muscle's DOF (into joints, joint_axis)
     msyn_curve_tables tables; ///< tabulated curves every params[i].tables points to
+    /// (muscle, DOF) pairs ("arms"): one per muscle on one DOF, more for a
+    /// muscle crossing several. The per-muscle joint, axis, axis_sign and
+    /// muscle_joint above are its first arm's.
+    int n_arms;
+    int *arm_start;          ///< n_muscles + 1: muscle i's arms are arm_start[i] .. arm_start[i + 1] - 1
+    int *arm_dof;            ///< each arm's DOF (into joints, joint_axis)
+    int *arm_sign;           ///< each arm's axis_sign
+    double *arm_q_rest;      ///< each arm's rest angle (rad)
+    int *arm_n_coef;         ///< 0: params' moment_arm, moment_arm_slope, q_rest (the one-DOF form); else the polynomial's terms
+    double (*arm_coef)[MSYN_MOMENT_ARM_TERMS]; ///< each arm's r(q) coefficients (when arm_n_coef > 0)
     int n_ode_joints_;       ///< distinct ODE joints (one read and one torque call each per step)
     struct msyn_ode_joint *ode_joints_; ///< private to muscle_layer.c
 } msyn_model;
@@ -98,8 +136,8 @@ typedef struct msyn_state {
     double *input;          ///< activation or excitation per muscle, in [0, 1]
     double *neural;         ///< e of eq. 11
     double *activation;     ///< a used for the forces of the last apply
-    double *q, *qdot;       ///< DOF angle (rad) and rate seen by each muscle
-    double *fiber_length, *fiber_velocity, *force, *torque; ///< outputs of the last apply
+    double *q, *qdot;       ///< DOF angle (rad) and rate seen by each muscle (its first DOF's)
+    double *fiber_length, *fiber_velocity, *force, *torque; ///< outputs of the last apply (torque: about its first DOF)
     int n_joints;           ///< distinct DOF (as in the model)
     double *joint_angle, *joint_rate; ///< each DOF's raw ODE angle and rate (before axis_sign)
     double *joint_torque;   ///< net muscle torque added about each DOF's ODE axis
@@ -119,7 +157,8 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
 /// Free a model (the host's joints are untouched).
 void msyn_model_destroy(msyn_model *model);
 /// Replace muscle i's parameters (a calibrator's move; joint and name stay).
-/// Validated like creation; 0 or MSYN_EINVAL with a message.
+/// Validated like creation; 0 or MSYN_EINVAL with a message. A muscle defined
+/// by arms keeps its moment_arm, moment_arm_slope and q_rest (changing them is refused).
 int msyn_model_set_params(msyn_model *model, int i, const msyn_mt_params *p, char *err,
                           size_t err_len);
 /// Index of the muscle with this name, or -1.

@@ -29,34 +29,56 @@ static msyn_skeleton *replica_skeleton(const msyn_skeleton *sk, char *err, size_
     return r;
 }
 
+// The replica skeleton's joint standing where the original's is, or NULL.
+static dJointID replica_joint(const msyn_skeleton *from, const msyn_skeleton *to, dJointID j)
+{
+    for (int d = 0; d < from->n_dof; d++)
+        if (from->dof_joint[d] == j)
+            return to->dof_joint[d];
+    return NULL;
+}
+
 // The original model's muscles, bound to the same DOF of the replica skeleton.
 static msyn_model *replica_model(const msyn_model *m, const msyn_skeleton *from,
                                  const msyn_skeleton *to, char *err, size_t n)
 {
     msyn_muscle_def *defs = calloc((size_t)m->n_muscles, sizeof *defs);
-    if (!defs)
+    msyn_moment_arm_def *arms = calloc((size_t)m->n_arms, sizeof *arms);
+    if (!defs || !arms) {
+        free(defs), free(arms);
         return msyn_fail(err, n, MSYN_ENOMEM, "rollout team: out of memory"), NULL;
-    for (int i = 0; i < m->n_muscles; i++) {
-        int dof = -1;
-        for (int d = 0; d < from->n_dof && dof < 0; d++)
-            if (from->dof_joint[d] == m->joint[i])
-                dof = d;
-        if (dof < 0) {
-            free(defs);
-            return msyn_fail(err, n, MSYN_EINVAL, "rollout team: muscle %s is not on a hinge of "
-                             "the skeleton", m->name[i]), NULL;
+    }
+    for (int i = 0, a = 0; a < m->n_arms; a++) {
+        while (a >= m->arm_start[i + 1])
+            i++;
+        arms[a].joint = replica_joint(from, to, m->joints[m->arm_dof[a]]);
+        arms[a].axis = m->joint_axis[m->arm_dof[a]];
+        arms[a].axis_sign = m->arm_sign[a];
+        arms[a].q_rest = m->arm_q_rest[a];
+        arms[a].n_coef = m->arm_n_coef[a];
+        memcpy(arms[a].coef, m->arm_coef[a], sizeof arms[a].coef);
+        if (!arms[a].joint) {
+            free(defs), free(arms);
+            return msyn_fail(err, n, MSYN_EINVAL, "rollout team: muscle %s is not on a joint "
+                             "of the skeleton", m->name[i]), NULL;
         }
+    }
+    for (int i = 0; i < m->n_muscles; i++) {
         msyn_muscle_def *md = &defs[i];
         const msyn_mt_params *p = &m->params[i];
         *md = msyn_default_muscle_def();
         md->name = m->name[i];
-        md->joint = to->dof_joint[dof];
+        md->joint = arms[m->arm_start[i]].joint;
         md->axis_sign = m->axis_sign[i];
         md->axis = m->axis[i];
         md->f0 = p->f0, md->l_opt = p->l_opt, md->l_tendon = p->l_tendon;
         md->l_rest = p->l_rest, md->moment_arm = p->moment_arm;
         md->moment_arm_slope = p->moment_arm_slope, md->q_rest = p->q_rest;
         md->v_max = p->v_max, md->curves = p->curves;
+        if (m->arm_n_coef[m->arm_start[i]] > 0) { // polynomial arms on their DOF
+            md->arms = &arms[m->arm_start[i]];
+            md->n_arms = m->arm_start[i + 1] - m->arm_start[i];
+        }
     }
     msyn_model_def def = msyn_default_model_def();
     def.muscles = defs;
@@ -66,6 +88,7 @@ static msyn_model *replica_model(const msyn_model *m, const msyn_skeleton *from,
     def.n_synergies = m->n_synergies;
     msyn_model *r = msyn_model_create(&def, err, n);
     free(defs);
+    free(arms);
     if (r) // the exact numbers (a calibrator's), curve tables included
         for (int i = 0; i < m->n_muscles; i++)
             msyn_model_set_params(r, i, &m->params[i], NULL, 0);
