@@ -10,7 +10,8 @@ msyn_adapt_options msyn_default_adapt_options(void)
 {
     return (msyn_adapt_options){.input = MSYN_INPUT_ACTIVATION, .w_rate = 0.0, .w_init = 0.0,
                                 .w_effort = 0.0, .horizon = 1, .max_evals = 200, .xtol_abs = 1e-4, .filter = 1,
-                                .tau_ne = 0.001, .tau_act = 0.05, .dof_weight = {1, 1, 1}};
+                                .tau_ne = 0.001, .tau_act = 0.05,
+                                .dof_weight = {1, 1, 1, 1, 1, 1, 1}};
 }
 
 typedef struct interval {
@@ -31,16 +32,17 @@ typedef struct interval {
 static int tracking_residuals(const interval *iv, int k, const double *q, double *r)
 {
     const msyn_throw_def *d = &iv->sim->def;
-    const double *goal = d->target + 3 * (k + 1);
+    int nd = d->n_dofs;
+    const double *goal = d->target + nd * (k + 1);
     int k0 = k, k2 = k + 2 < d->n_target ? k + 2 : k + 1, m = 0;
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < nd; i++) {
         int h = iv->opt->dof_horizon[i];
         if (!iv->sim->muscle_driven[i] || (h > 0 && k - iv->k >= h))
             continue;
         double w = iv->opt->dof_weight[i];
         r[m++] = w * (q[i] - goal[i]);
         if (iv->opt->w_rate > 0.0) { // the target's rate at the interval's end (central)
-            double qd_goal = (d->target[3 * k2 + i] - d->target[3 * k0 + i]) / ((k2 - k0) * iv->period);
+            double qd_goal = (d->target[nd * k2 + i] - d->target[nd * k0 + i]) / ((k2 - k0) * iv->period);
             double qd = dJointGetHingeAngleRate(d->skeleton->dof_joint[d->flexion_dof[i]]);
             r[m++] = w * iv->opt->w_rate * iv->period * (qd - qd_goal);
         }
@@ -68,7 +70,7 @@ static int residuals(interval *iv, const double *c, double *r)
     int N = iv->model->n_synergies, m = 0;
     rewind_to_interval(iv, c);
     iv->evals++;
-    double q[3];
+    double q[MSYN_THROW_MAX_DOFS];
     int last = iv->sim->def.n_target - 2, h_end = iv->k + (o->horizon > 1 ? o->horizon : 1) - 1;
     double ck[32];
     for (int k = iv->k; k <= h_end && k <= last; k++) {
@@ -94,7 +96,7 @@ static int residuals(interval *iv, const double *c, double *r)
 
 static int residual_capacity(const msyn_adapt_options *o, int N)
 {
-    return 6 * (o->horizon > 1 ? o->horizon : 1) + 3 * N;
+    return 2 * MSYN_THROW_MAX_DOFS * (o->horizon > 1 ? o->horizon : 1) + 3 * N;
 }
 
 static double cost(unsigned n, const double *c, double *grad, void *data)
@@ -269,7 +271,7 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         return msyn_fail(err, n, MSYN_EINVAL, "adapt: weights must be >= 0 (w_rate %g, w_init %g, "
                          "w_effort %g, w_smooth %g)", opt->w_rate, opt->w_init, opt->w_effort,
                          opt->w_smooth);
-    for (int j = 0; j < 3; j++)
+    for (int j = 0; j < d->n_dofs; j++)
         if (!(opt->dof_weight[j] >= 0.0 && isfinite(opt->dof_weight[j])))
             return msyn_fail(err, n, MSYN_EINVAL, "adapt: dof_weight[%d] = %g must be finite "
                              "and >= 0", j, opt->dof_weight[j]);
@@ -321,7 +323,7 @@ int msyn_adapt(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
         res->cost += f;
         // advance for real with the chosen c
         rewind_to_interval(&iv, x);
-        double q[3];
+        double q[MSYN_THROW_MAX_DOFS];
         if (msyn_throw_sim_interval(sim, model, state, x, opt->input, q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapt: diverged at t = %.3f s",
                            d->target_time[k + 1]);

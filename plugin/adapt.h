@@ -41,8 +41,8 @@ typedef struct msyn_adapt_options {
     /// Over the horizon, c follows C_init's course: interval k + i runs
     /// c + C_init(k + i) - C_init(k), clamped to [0, 1] (0: c held throughout).
     int follow_init;
-    int dof_horizon[3];    ///< per DOF, the intervals its error counts over (0: all of horizon)
-    double dof_weight[3];  ///< per DOF, the factor on its angle and rate errors (1, 1, 1)
+    int dof_horizon[MSYN_THROW_MAX_DOFS];   ///< per driven DOF, the intervals its error counts over (0: all of horizon)
+    double dof_weight[MSYN_THROW_MAX_DOFS]; ///< per driven DOF, the factor on its angle and rate errors (all 1)
     int squared;           ///< sum squared errors (in rad^2 / rad) instead of absolute ones
     int max_evals;         ///< per interval
     double xtol_abs;       ///< stop when c moves by less

@@ -14,21 +14,23 @@ msyn_calibrate_options msyn_default_calibrate_options(void)
     return (msyn_calibrate_options){.mode = MSYN_CALIBRATE_JOINT, .f0_range = {0.25, 4.0},
                                     .r_range = {0.5, 2.0}, .q_rest_span = M_PI / 2,
                                     .max_evals = 1500, .xtol_rel = 1e-4, .torque_fit_evals = 4000,
-                                    .input = MSYN_INPUT_ACTIVATION, .dof_weight = {1, 1, 1}};
+                                    .input = MSYN_INPUT_ACTIVATION,
+                                    .dof_weight = {1, 1, 1, 1, 1, 1, 1}};
 }
 
 double msyn_throw_cost(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
-                       const double *C, msyn_input_mode mode, const double weight[3],
+                       const double *C, msyn_input_mode mode, const double *weight,
                        double *q_out)
 {
     if (msyn_throw_sim_run(sim, model, state, C, mode, q_out))
         return 1e6; // diverged: far worse than any finite throw (errors are in rad)
     double cost = 0.0;
     const double *qd = sim->def.target;
+    int nd = sim->def.n_dofs;
     for (int k = 0; k < sim->def.n_target; k++)
-        for (int j = 0; j < 3; j++)
+        for (int j = 0; j < nd; j++)
             if (weight[j] != 0.0) {
-                double e = q_out[3 * k + j] - qd[3 * k + j];
+                double e = q_out[nd * k + j] - qd[nd * k + j];
                 cost += weight[j] * e * e;
             }
     return isfinite(cost) ? cost : 1e6;
@@ -41,12 +43,12 @@ typedef struct problem {
     msyn_state *state;
     const double *C;
     const msyn_calibrate_options *opt;
-    int driven[3];
-    double weight[3];          // dof_weight where driven, else 0
+    int driven[MSYN_THROW_MAX_DOFS];
+    double weight[MSYN_THROW_MAX_DOFS]; // dof_weight where driven, else 0
     int n_muscles, muscle[16]; // model indices
-    int n_dofs, dof[3];
+    int n_dofs, dof[MSYN_THROW_MAX_DOFS];
     msyn_mt_params init[16];   // initial parameters of those muscles
-    double q_init[3];          // initial q_r of those DOF
+    double q_init[MSYN_THROW_MAX_DOFS]; // initial q_r of those DOF
     const int *muscle_dof;
     double *q_out;
     int evals;
@@ -54,8 +56,11 @@ typedef struct problem {
     // inverse-dynamics fit (NULL when not used): per sample k the smoothed target
     // angles and rates, the required torques and each muscle's activation
     const double *fit_q, *fit_qd, *fit_tau, *fit_act;
-    double fit_w[3];
+    double fit_w[MSYN_THROW_MAX_DOFS];
 } problem;
+
+// Whether muscle i's moment arms are polynomials of its DOF (fixed geometry).
+static int has_arms(const msyn_model *m, int i) { return m->arm_n_coef[m->arm_start[i]] > 0; }
 
 // x in [0, 1]^n: per muscle (log F0, l_mr/l_o, log |r|), then per DOF q_r.
 static void apply(problem *p, const double *x)
@@ -74,6 +79,8 @@ static void apply(problem *p, const double *x)
                 double hi = fmin(M_PI, p->q_init[k] + o->q_rest_span);
                 q.q_rest = lo + (hi - lo) * x[3 * p->n_muscles + k];
             }
+        if (has_arms(p->model, p->muscle[m])) // its polynomials stay
+            q.moment_arm = p->init[m].moment_arm, q.q_rest = p->init[m].q_rest;
         msyn_model_set_params(p->model, p->muscle[m], &q, NULL, 0);
     }
 }
@@ -119,19 +126,19 @@ static double torque_objective(unsigned n, const double *x, double *grad, void *
     (void)grad;
     problem *p = data;
     apply(p, x);
-    int T = p->sim->def.n_target, M = p->model->n_muscles;
+    int T = p->sim->def.n_target, M = p->model->n_muscles, nd = p->sim->def.n_dofs;
     double c = 0.0;
     for (int k = 0; k < T; k++) {
-        double tau[3] = {0, 0, 0};
+        double tau[MSYN_THROW_MAX_DOFS] = {0};
         for (int i = 0; i < M; i++) {
             int j = p->muscle_dof[i];
             if (p->driven[j])
                 tau[j] += msyn_mt_evaluate(&p->model->params[i], p->fit_act[(size_t)k * (size_t)M + (size_t)i],
-                                           p->fit_q[3 * k + j], p->fit_qd[3 * k + j]).torque;
+                                           p->fit_q[nd * k + j], p->fit_qd[nd * k + j]).torque;
         }
-        for (int j = 0; j < 3; j++)
+        for (int j = 0; j < nd; j++)
             if (p->driven[j]) {
-                double e = tau[j] - p->fit_tau[3 * k + j];
+                double e = tau[j] - p->fit_tau[nd * k + j];
                 c += p->fit_w[j] * e * e;
             }
     }
@@ -169,8 +176,8 @@ static int solve(problem *p, double *x, nlopt_func f, int max_evals, msyn_calibr
 
 // What the inverse-dynamics fit needs, computed once.
 typedef struct fit_data {
-    double *q, *qd, *tau, *act; // n_target x 3, x 3, x 3, x n_muscles
-    double w[3];
+    double *q, *qd, *tau, *act; // n_target x n_dofs, x n_dofs, x n_dofs, x n_muscles
+    double w[MSYN_THROW_MAX_DOFS];
 } fit_data;
 
 static void free_fit(fit_data *f)
@@ -182,10 +189,10 @@ static int make_fit(fit_data *f, msyn_throw_sim *sim, const msyn_model *model, c
                     msyn_input_mode mode)
 {
     const msyn_throw_def *d = &sim->def;
-    int T = d->n_target, M = model->n_muscles, N = model->n_synergies;
-    f->q = malloc(sizeof(double) * 3 * (size_t)T);
-    f->qd = malloc(sizeof(double) * 3 * (size_t)T);
-    f->tau = malloc(sizeof(double) * 3 * (size_t)T);
+    int T = d->n_target, M = model->n_muscles, N = model->n_synergies, nd = d->n_dofs;
+    f->q = malloc(sizeof(double) * (size_t)nd * (size_t)T);
+    f->qd = malloc(sizeof(double) * (size_t)nd * (size_t)T);
+    f->tau = malloc(sizeof(double) * (size_t)nd * (size_t)T);
     f->act = malloc(sizeof(double) * (size_t)T * (size_t)M);
     double *col = malloc(sizeof(double) * (size_t)T), *u = malloc(sizeof(double) * (size_t)M);
     if (!f->q || !f->qd || !f->tau || !f->act || !col || !u) {
@@ -197,18 +204,18 @@ static int make_fit(fit_data *f, msyn_throw_sim *sim, const msyn_model *model, c
     msyn_iir lp;
     int smooth = msyn_butter(4, MSYN_BUTTER_LOWPASS, 10.0, 0.0, 1.0 / period, &lp, NULL, 0) == 0 &&
                  T > msyn_filtfilt_padlen(&lp);
-    for (int j = 0; j < 3; j++) {
+    for (int j = 0; j < nd; j++) {
         for (int k = 0; k < T; k++)
-            col[k] = d->target[3 * k + j];
+            col[k] = d->target[nd * k + j];
         if (smooth)
             msyn_filtfilt(&lp, col, T, col, NULL, 0);
         for (int k = 0; k < T; k++)
-            f->q[3 * k + j] = col[k];
+            f->q[nd * k + j] = col[k];
     }
     for (int k = 0; k < T; k++)
-        for (int j = 0; j < 3; j++) {
+        for (int j = 0; j < nd; j++) {
             int a = k > 0 ? k - 1 : 0, b = k + 1 < T ? k + 1 : T - 1;
-            f->qd[3 * k + j] = (f->q[3 * b + j] - f->q[3 * a + j]) / ((b - a) * period);
+            f->qd[nd * k + j] = (f->q[nd * b + j] - f->q[nd * a + j]) / ((b - a) * period);
         }
     int rc = msyn_throw_sim_required_torques(sim, f->q, f->tau);
     // activations along the throw: W c as given, or through eq. 11 step by step
@@ -228,8 +235,8 @@ static int make_fit(fit_data *f, msyn_throw_sim *sim, const msyn_model *model, c
             f->act[(size_t)k * (size_t)M + (size_t)i] = act[i];
         }
     }
-    for (int j = 0; j < 3; j++)
-        f->w[j] = 1.0 / (msyn_variance(f->tau + j, 3, T) + 1e-6);
+    for (int j = 0; j < nd; j++)
+        f->w[j] = 1.0 / (msyn_variance(f->tau + j, nd, T) + 1e-6);
     free(col), free(u);
     return rc;
 }
@@ -239,29 +246,36 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
                    msyn_calibrate_result *res, char *err, size_t n)
 {
     memset(res, 0, sizeof *res);
+    int nd = sim->def.n_dofs, arms = 0;
     if (model->n_muscles > 16)
         return msyn_fail(err, n, MSYN_EINVAL, "calibrate: at most 16 muscles");
-    for (int j = 0; j < 3; j++)
+    for (int i = 0; i < model->n_muscles; i++) {
+        if (muscle_dof[i] < 0 || muscle_dof[i] >= nd)
+            return msyn_fail(err, n, MSYN_EINVAL, "calibrate: muscle %s: driven DOF %d is outside "
+                             "0..%d", model->name[i], muscle_dof[i], nd - 1);
+        arms |= has_arms(model, i);
+    }
+    for (int j = 0; j < nd; j++)
         if (!(opt->dof_weight[j] >= 0.0 && isfinite(opt->dof_weight[j])))
             return msyn_fail(err, n, MSYN_EINVAL, "calibrate: dof_weight[%d] = %g must be "
                              "finite and >= 0", j, opt->dof_weight[j]);
-    double *q_out = malloc(sizeof(double) * 3 * (size_t)sim->def.n_target);
+    double *q_out = malloc(sizeof(double) * (size_t)nd * (size_t)sim->def.n_target);
     if (!q_out)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
-    const int all[3] = {1, 1, 1};
+    const int all[MSYN_THROW_MAX_DOFS] = {1, 1, 1, 1, 1, 1, 1};
     msyn_throw_sim_set_driven(sim, all);
     res->cost_initial = msyn_throw_cost(sim, model, state, C, opt->input, opt->dof_weight, q_out);
     fit_data fit = {0};
-    int rc = opt->torque_fit_evals > 0 ? make_fit(&fit, sim, model, C, opt->input) : 0;
+    int rc = opt->torque_fit_evals > 0 && !arms ? make_fit(&fit, sim, model, C, opt->input) : 0;
     if (rc) {
         free(q_out);
         return msyn_fail(err, n, rc, "calibrate: the inverse-dynamics replay failed");
     }
-    int rounds = opt->mode == MSYN_CALIBRATE_JOINT ? 1 : 3;
+    int rounds = opt->mode == MSYN_CALIBRATE_JOINT ? 1 : nd;
     for (int round = 0; round < rounds && !rc; round++) {
         problem p = {.sim = sim, .model = model, .state = state, .C = C, .opt = opt,
                      .muscle_dof = muscle_dof, .q_out = q_out, .best = INFINITY};
-        for (int j = 0; j < 3; j++) {
+        for (int j = 0; j < nd; j++) {
             p.driven[j] = opt->mode == MSYN_CALIBRATE_JOINT || j == round;
             p.weight[j] = p.driven[j] ? opt->dof_weight[j] : 0.0;
         }
@@ -270,7 +284,7 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
                 p.init[p.n_muscles] = model->params[i];
                 p.muscle[p.n_muscles++] = i;
             }
-        for (int j = 0; j < 3; j++)
+        for (int j = 0; j < nd; j++)
             if (p.driven[j]) {
                 p.dof[p.n_dofs] = j;
                 p.q_init[p.n_dofs] = 0.0;

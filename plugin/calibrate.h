@@ -19,8 +19,8 @@ MSYN_BEGIN_DECLS
 
 /// Which DOF are calibrated together.
 typedef enum msyn_calibrate_mode {
-    MSYN_CALIBRATE_JOINT = 0,  ///< all three DOF muscle-driven at once (the paper's §3.5)
-    MSYN_CALIBRATE_PER_DOF = 1 ///< one DOF at a time, the other two follow q_d (the paper)
+    MSYN_CALIBRATE_JOINT = 0,  ///< all driven DOF muscle-driven at once (the paper's §3.5)
+    MSYN_CALIBRATE_PER_DOF = 1 ///< one DOF at a time, the others follow q_d (the paper)
 } msyn_calibrate_mode;
 
 /// Bounds and budget.
@@ -33,7 +33,7 @@ typedef struct msyn_calibrate_options {
     int torque_fit_evals;  ///< inverse-dynamics fit first (see msyn_calibrate), 0 = off
     double xtol_rel;       ///< stop when a step changes every scaled variable by less
     msyn_input_mode input; ///< how W C drives the muscles
-    double dof_weight[3];  ///< factor on each DOF's squared error (1, 1, 1: plain rad^2)
+    double dof_weight[MSYN_THROW_MAX_DOFS]; ///< factor on each driven DOF's squared error (all 1: plain rad^2)
     /// Called after each evaluation with the DOF (-1 joint), count and best cost.
     void (*progress)(void *ctx, int dof, int evals, double best);
     void *progress_ctx;
@@ -49,8 +49,11 @@ typedef struct msyn_calibrate_result {
 /// F0 x [0.25, 4], |r| x [0.5, 2], q_r +- 90 deg, 1500 evaluations, xtol 1e-4, joint mode.
 msyn_calibrate_options msyn_default_calibrate_options(void);
 
-/// Calibrate the model's muscles in place; muscle_dof[i] (0..2) names each muscle's
-/// flexion DOF; C is n_target x N coefficients. 0 or a negative code with a message.
+/// Calibrate the model's muscles in place; muscle_dof[i] (0..sim n_dofs - 1) names
+/// each muscle's driven DOF (its first, for a muscle crossing several); C is
+/// n_target x N coefficients. A muscle given polynomial arms keeps its moment
+/// arms and rest angles (F0 and l_mr are calibrated), and a model with such a
+/// muscle skips the inverse-dynamics fit. 0 or a negative code with a message.
 int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, const double *C,
                    const int *muscle_dof, const msyn_calibrate_options *opt,
                    msyn_calibrate_result *res, char *err, size_t err_len);
@@ -58,7 +61,7 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
 /// Sum of squared flexion errors of one whole-throw run, each DOF's times
 /// weight[j] (0: not counted).
 double msyn_throw_cost(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
-                       const double *C, msyn_input_mode mode, const double weight[3],
+                       const double *C, msyn_input_mode mode, const double *weight,
                        double *q_out);
 
 MSYN_END_DECLS

@@ -195,7 +195,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
                          .kinematics_rate = in->kinematics_rate,
                          .target_time = in->target_time, .target = in->target, .n_target = T,
                          .dt = in->dt};
-    memcpy(td.flexion_dof, in->flexion_dof, sizeof td.flexion_dof);
+    memcpy(td.flexion_dof, in->flexion_dof, sizeof in->flexion_dof);
     msyn_throw_sim sim;
     rc = msyn_throw_sim_init(&sim, &td, model, err, n);
     const int all[3] = {1, 1, 1};

@@ -34,6 +34,20 @@ int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const ms
     memset(sim, 0, sizeof *sim);
     sim->def = *def;
     msyn_skeleton *sk = def->skeleton;
+    int nd = sim->def.n_dofs = def->n_dofs ? def->n_dofs : 3;
+    if (nd < 1 || nd > MSYN_THROW_MAX_DOFS)
+        return msyn_fail(err, n, MSYN_EINVAL, "throw: %d driven DOF (1..%d)", nd,
+                         MSYN_THROW_MAX_DOFS);
+    for (int j = 0; j < nd; j++) {
+        int f = def->flexion_dof[j];
+        if (f < 0 || f >= sk->n_dof || !sk->dof_joint[f] ||
+            dJointGetType(sk->dof_joint[f]) != dJointTypeHinge)
+            return msyn_fail(err, n, MSYN_EINVAL, "throw: driven DOF %d (%s) is not a hinge DOF of "
+                             "the skeleton", f, f >= 0 && f < sk->n_dof ? sk->dof_name[f] : "?");
+        for (int i = 0; i < j; i++)
+            if (def->flexion_dof[i] == f)
+                return msyn_fail(err, n, MSYN_EINVAL, "throw: DOF %s driven twice", sk->dof_name[f]);
+    }
     if (def->n_target < 2)
         return msyn_fail(err, n, MSYN_EINVAL, "target: %d samples, at least 2 needed", def->n_target);
     double period = def->target_time[1] - def->target_time[0];
@@ -56,11 +70,15 @@ int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const ms
         msyn_throw_sim_free(sim);
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     }
-    // every DOF but the three flexions follows the recorded motion
-    for (int d = 0; d < sk->n_dof; d++)
-        if (d != def->flexion_dof[0] && d != def->flexion_dof[1] && d != def->flexion_dof[2])
+    // every DOF but the driven ones follows the recorded motion
+    for (int d = 0; d < sk->n_dof; d++) {
+        int driven = 0;
+        for (int j = 0; j < nd; j++)
+            driven |= d == def->flexion_dof[j];
+        if (!driven)
             msyn_skeleton_set_kinematic(sk, d, 1);
-    const int all[3] = {1, 1, 1};
+    }
+    const int all[MSYN_THROW_MAX_DOFS] = {1, 1, 1, 1, 1, 1, 1};
     msyn_throw_sim_set_driven(sim, all);
     return 0;
 }
@@ -96,17 +114,19 @@ static void targets(msyn_throw_sim *sim, int k, double t)
     int k1 = k + 1 < d->n_target ? k + 1 : k;
     double period = d->target_time[1] - d->target_time[0];
     double w = k1 > k ? (t - d->target_time[k]) / period : 0.0;
-    for (int j = 0; j < 3; j++) {
-        const double *a = d->target + 3 * k, *b = d->target + 3 * k1;
+    int n_driven = d->n_dofs;
+    for (int j = 0; j < n_driven; j++) {
+        const double *a = d->target + n_driven * k, *b = d->target + n_driven * k1;
         sim->q[d->flexion_dof[j]] = a[j] + w * (b[j] - a[j]);
         sim->qd[d->flexion_dof[j]] = k1 > k ? (b[j] - a[j]) / period : 0.0;
     }
     msyn_skeleton_set_targets(d->skeleton, sim->q, sim->qd);
 }
 
-void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int driven[3])
+void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int *driven)
 {
-    for (int j = 0; j < 3; j++) {
+    int nd = sim->def.n_dofs;
+    for (int j = 0; j < nd; j++) {
         sim->muscle_driven[j] = driven[j] != 0;
         msyn_skeleton_set_kinematic(sim->def.skeleton, sim->def.flexion_dof[j], !driven[j]);
     }
@@ -117,8 +137,8 @@ void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int driven[3])
     msyn_skeleton *sk = d->skeleton;
     sim->cursor = sim->cursor_rate = 0;
     targets(sim, 0, d->target_time[0]);
-    for (int j = 0; j < 3; j++)
-        sim->qd[d->flexion_dof[j]] = msyn_start_rate(d->target + j, 3, d->n_target,
+    for (int j = 0; j < nd; j++)
+        sim->qd[d->flexion_dof[j]] = msyn_start_rate(d->target + j, nd, d->n_target,
                                                      d->target_time[1] - d->target_time[0], 11);
     msyn_skeleton_set_pose(sk, sim->q, sim->qd);
     msyn_snapshot_save(sim->start, NULL);
@@ -170,7 +190,7 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
             sim->after_step(sim->step_ctx);
     }
     sim->sample = k + 1;
-    for (int j = 0; j < 3; j++) {
+    for (int j = 0; j < d->n_dofs; j++) {
         dJointID h = d->skeleton->dof_joint[d->flexion_dof[j]];
         q_end[j] = dJointGetHingeAngle(h);
         // no arm turns at 100 rad/s (5700 deg/s): past that the simulation has diverged
@@ -184,13 +204,13 @@ int msyn_throw_sim_run(msyn_throw_sim *sim, const msyn_model *model, msyn_state 
                        const double *C, msyn_input_mode mode, double *q_out)
 {
     const msyn_throw_def *d = &sim->def;
-    int N = model->n_synergies;
+    int N = model->n_synergies, nd = d->n_dofs;
     msyn_throw_sim_reset(sim, model, state, C, mode);
-    for (int j = 0; j < 3; j++)
+    for (int j = 0; j < nd; j++)
         q_out[j] = d->target[j];
     for (int k = 0; k + 1 < d->n_target; k++) {
         int rc = msyn_throw_sim_interval(sim, model, state, C + (size_t)k * (size_t)N, mode,
-                                         q_out + 3 * (k + 1));
+                                         q_out + nd * (k + 1));
         if (rc)
             return rc;
     }
@@ -213,7 +233,8 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
 {
     msyn_throw_def *d = &sim->def;
     const double *saved = d->target;
-    int driven[3], all[3] = {1, 1, 1};
+    enum { MAX = MSYN_THROW_MAX_DOFS };
+    int nd = d->n_dofs, driven[MAX], all[MAX] = {1, 1, 1, 1, 1, 1, 1};
     memcpy(driven, sim->muscle_driven, sizeof driven);
     d->target = q;
     // The flexions stay dynamic (marking them kinematic would make the whole arm
@@ -222,11 +243,11 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
     msyn_throw_sim_set_driven(sim, all);
     msyn_snapshot_restore(sim->start, NULL);
     sim->cursor = sim->cursor_rate = 0;
-    dJointFeedback fb[3];
-    dJointFeedback *old[3];
-    dJointID h[3];
-    double lo[3], hi[3];
-    for (int j = 0; j < 3; j++) {
+    dJointFeedback fb[MAX];
+    dJointFeedback *old[MAX];
+    dJointID h[MAX];
+    double lo[MAX], hi[MAX];
+    for (int j = 0; j < nd; j++) {
         h[j] = d->skeleton->dof_joint[d->flexion_dof[j]];
         old[j] = dJointGetFeedback(h[j]);
         dJointSetFeedback(h[j], &fb[j]);
@@ -238,18 +259,18 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
     }
     int rc = 0;
     for (int k = 0; k + 1 < d->n_target && !rc; k++) {
-        double acc[3] = {0, 0, 0};
+        double acc[MAX] = {0};
         for (int s = 0; s < sim->steps_per_sample; s++) {
             targets(sim, k, d->target_time[k] + s * d->dt);
             msyn_skeleton_drive(d->skeleton, d->dt);
-            for (int j = 0; j < 3; j++) { // dead-beat velocity servo, as for kinematic DOF
+            for (int j = 0; j < nd; j++) { // dead-beat velocity servo, as for kinematic DOF
                 int dof = d->flexion_dof[j];
                 double v = sim->qd[dof] + (sim->q[dof] + sim->qd[dof] * d->dt -
                                            dJointGetHingeAngle(h[j])) / d->dt;
                 dJointSetHingeParam(h[j], dParamVel, v);
             }
             msyn_skeleton_world_step(d->skeleton, d->dt);
-            for (int j = 0; j < 3; j++) {
+            for (int j = 0; j < nd; j++) {
                 // the motor's torque about the axis: body 1's constraint torque less
                 // the moment of the anchor force about its centre
                 dVector3 a, p;
@@ -263,14 +284,14 @@ int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double
                           (fb[j].t1[2] - m[2]) * a[2];
             }
         }
-        for (int j = 0; j < 3; j++) {
-            tau[3 * (k + 1) + j] = acc[j] / sim->steps_per_sample;
-            if (!isfinite(tau[3 * (k + 1) + j]))
+        for (int j = 0; j < nd; j++) {
+            tau[nd * (k + 1) + j] = acc[j] / sim->steps_per_sample;
+            if (!isfinite(tau[nd * (k + 1) + j]))
                 rc = MSYN_EDIVERGED;
         }
     }
-    for (int j = 0; j < 3; j++) {
-        tau[j] = tau[3 + j];
+    for (int j = 0; j < nd; j++) {
+        tau[j] = tau[nd + j];
         dJointSetFeedback(h[j], old[j]);
         dJointSetHingeParam(h[j], dParamFMax, 0.0);
         dJointSetHingeParam(h[j], dParamVel, 0.0);

@@ -1,6 +1,7 @@
 // Whole-throw simulation on the skeleton, the unit of work of the pipeline's
-// optimizers: the three flexion DOF are muscle-driven (or follow the target
-// q_d, per DOF), every other DOF follows recorded kinematics, synergy
+// optimizers: the driven DOF (by default the three flexions; any hinge DOF,
+// def.n_dofs of them) are muscle-driven (or follow the target q_d, per DOF),
+// every other DOF follows recorded kinematics, synergy
 // coefficients C(t) drive the muscles through A = W C. A rollout always starts
 // from the same snapshot (the first target sample's pose), so every
 // evaluation of a given input gives bit-identical results.
@@ -17,14 +18,19 @@
 
 MSYN_BEGIN_DECLS
 
-/// What to replay: a skeleton, its three flexion DOF, the recorded motion.
+/// Most muscle-driven DOF of a throw (the right arm's seven).
+enum { MSYN_THROW_MAX_DOFS = 7 };
+
+/// What to replay: a skeleton, its muscle-driven DOF, the recorded motion.
 typedef struct msyn_throw_def {
     msyn_skeleton *skeleton;   ///< built, borrowed
-    int flexion_dof[3];        ///< DOF indices of shoulder, elbow, wrist flexion
+    /// DOF indices of the muscle-driven DOF, hinges (default: shoulder, elbow, wrist flexion)
+    int flexion_dof[MSYN_THROW_MAX_DOFS];
+    int n_dofs;                ///< how many, 1..MSYN_THROW_MAX_DOFS; 0 means 3 (init sets it)
     const msyn_signal *kinematics;      ///< n_dof channels (rad/m), all DOF; may be NULL (zeros)
     const msyn_signal *kinematics_rate; ///< their rates, or NULL (from differences of kinematics)
     const double *target_time; ///< n_target sample times (s), uniform spacing = control period
-    const double *target;      ///< n_target x 3 flexion angles q_d (rad)
+    const double *target;      ///< n_target x n_dofs angles q_d (rad) of the driven DOF
     int n_target;
     /// simulation step, at most (s): init uses msyn_control_step's choice,
     /// dt itself when it divides the control period (sim->def.dt holds it)
@@ -52,7 +58,7 @@ typedef struct msyn_throw_sim {
     msyn_snapshot *scratch;    ///< for msyn_throw_sim_save/restore at an interval
     double *q, *qd, *q_lo;     ///< n_dof scratch targets
     int cursor, cursor_rate;
-    int muscle_driven[3];      ///< per flexion DOF: 1 muscle-driven, 0 follows q_d
+    int muscle_driven[MSYN_THROW_MAX_DOFS]; ///< per driven DOF: 1 muscle-driven, 0 follows q_d
     int sample;                ///< index of the target sample the world is at
     int saved_sample;          ///< sample of the scratch snapshot
     /// Optional hooks around every dWorldStep (e.g. a ball's collisions), set
@@ -69,13 +75,13 @@ int msyn_throw_sim_init(msyn_throw_sim *sim, const msyn_throw_def *def, const ms
                         char *err, size_t err_len);
 /// Free what init made.
 void msyn_throw_sim_free(msyn_throw_sim *sim);
-/// Which flexion DOF the muscles drive (the others follow q_d kinematically).
-void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int driven[3]);
+/// Which of the def's DOF (n_dofs entries) the muscles drive (the others follow q_d kinematically).
+void msyn_throw_sim_set_driven(msyn_throw_sim *sim, const int *driven);
 /// Back to the first sample: bodies, and the muscle state at rest with activations W c0.
 void msyn_throw_sim_reset(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                           const double *c0, msyn_input_mode mode);
-/// Advance one control interval holding coefficients c; q_end (3) gets the
-/// flexion angles at the next sample. MSYN_EDIVERGED on a non-finite state.
+/// Advance one control interval holding coefficients c; q_end (n_dofs) gets the
+/// driven DOF's angles at the next sample. MSYN_EDIVERGED on a non-finite state.
 int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                             const double *c, msyn_input_mode mode, double *q_end);
 /// The part of step s (0 .. steps_per_sample - 1) of the current interval
@@ -88,12 +94,12 @@ int msyn_throw_sim_interval(msyn_throw_sim *sim, const msyn_model *model, msyn_s
 int msyn_throw_sim_before_step(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                                int s);
 /// Reset, then run every interval with C (n_target x N, row k held over
-/// interval k); q_out (n_target x 3) gets the flexion angles at each sample.
+/// interval k); q_out (n_target x n_dofs) gets the driven DOF's angles at each sample.
 int msyn_throw_sim_run(msyn_throw_sim *sim, const msyn_model *model, msyn_state *state,
                        const double *C, msyn_input_mode mode, double *q_out);
 /// Inverse dynamics by replay: the torques (N m, on the distal body about each
-/// flexion axis) that make the arm follow q (n_target x 3, rad) with no muscle,
-/// measured at the flexion hinges' servos and averaged over each interval
+/// driven DOF's axis) that make the arm follow q (n_target x n_dofs, rad) with
+/// no muscle, measured at the driven hinges' servos and averaged over each interval
 /// (tau[k] over the interval ending at sample k; tau[0] = tau[1]).
 int msyn_throw_sim_required_torques(msyn_throw_sim *sim, const double *q, double *tau);
 /// Record the world and state at the current sample / go back to it.

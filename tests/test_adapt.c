@@ -271,7 +271,7 @@ static double adapted_rmse(rig *r, const double w[3], int j)
         C0[i] = fmax(0.0, r->C_true[i] - 0.1);
     msyn_adapt_options o = options(MSYN_SOLVER_LEVENBERG_MARQUARDT);
     o.w_init = 0.05;
-    memcpy(o.dof_weight, w, sizeof o.dof_weight);
+    memcpy(o.dof_weight, w, 3 * sizeof *w);
     msyn_adapt_result res;
     char err[256];
     assert_int_equal(msyn_adapt(&r->sim, r->model, r->st, C0, C, &o, &res, err, sizeof err), 0);
