@@ -47,12 +47,13 @@ msyn_pipeline_options msyn_default_pipeline_options(void)
     return o;
 }
 
-static void score(msyn_stage *s, const char *name, const double *target, int n, double seconds)
+static void score(msyn_stage *s, const char *name, const double *target, int n, int nd,
+                  double seconds)
 {
     snprintf(s->name, sizeof s->name, "%s", name);
-    for (int j = 0; j < 3; j++) {
-        s->r2[j] = msyn_r2(target + j, 3, s->q + j, 3, n);
-        s->rmse_deg[j] = msyn_rmse(target + j, 3, s->q + j, 3, n) * 180.0 / M_PI;
+    for (int j = 0; j < nd; j++) {
+        s->r2[j] = msyn_r2(target + j, nd, s->q + j, nd, n);
+        s->rmse_deg[j] = msyn_rmse(target + j, nd, s->q + j, nd, n) * 180.0 / M_PI;
     }
     s->seconds = seconds;
 }
@@ -64,14 +65,14 @@ static void score(msyn_stage *s, const char *name, const double *target, int n, 
 // when introduced (README): against plain errors as good or better on every
 // DOF of seeds 1-3 and of the CMU pitch; the full 1 / SD_j^2 trades the others
 // for a DOF that cannot be tracked (the pitch's shoulder: its elbow 0.95 -> 0.35).
-static void balanced_weights(const double *target, int n, double w[3])
+static void balanced_weights(const double *target, int n, int nd, double *w)
 {
-    double sd[3], mean = 0;
-    for (int j = 0; j < 3; j++) {
-        sd[j] = sqrt(msyn_variance(target + j, 3, n));
-        mean += sd[j] / 3;
+    double sd[MSYN_THROW_MAX_DOFS], mean = 0;
+    for (int j = 0; j < nd; j++) {
+        sd[j] = sqrt(msyn_variance(target + j, nd, n));
+        mean += sd[j] / nd;
     }
-    for (int j = 0; j < 3; j++)
+    for (int j = 0; j < nd; j++)
         w[j] = mean > 0 ? sqrt(mean / fmax(sd[j], 0.1 * mean)) : 1.0;
 }
 
@@ -97,7 +98,7 @@ static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
 {
     int T = in->n_target, N = in->n_synergies, M = model->n_muscles;
     size_t c_bytes = sizeof(double) * (size_t)T * (size_t)N;
-    double *C = malloc(c_bytes), *q = malloc(sizeof(double) * 3 * (size_t)T);
+    double *C = malloc(c_bytes), *q = malloc(sizeof(double) * (size_t)res->n_dofs * (size_t)T);
     msyn_mt_params *kept = malloc(sizeof *kept * (size_t)M);
     if (!C || !q || !kept) {
         free(C), free(q), free(kept);
@@ -141,16 +142,16 @@ static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
     return 0;
 }
 
-// Which of the three DOF each muscle acts on, from its joint name.
-static int muscle_dofs(const msyn_pipeline_input *in, int *dof, char *err, size_t n)
+// Which of the driven DOF each muscle acts on, from its joint name.
+static int muscle_dofs(const msyn_pipeline_input *in, int nd, int *dof, char *err, size_t n)
 {
     for (int i = 0; i < in->params->n_muscles; i++) {
         dof[i] = -1;
-        for (int j = 0; j < 3; j++)
+        for (int j = 0; j < nd; j++)
             if (strcmp(in->params->joints[i], in->dof_names[j]) == 0)
                 dof[i] = j;
         if (dof[i] < 0)
-            return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint %s is not a flexion DOF",
+            return msyn_fail(err, n, MSYN_EINVAL, "muscle %s: joint %s is not a driven DOF",
                              in->params->names[i], in->params->joints[i]);
     }
     return 0;
@@ -161,20 +162,28 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
 {
     double t_start = now();
     memset(res, 0, sizeof *res);
-    int T = in->n_target, N = in->n_synergies;
+    int T = in->n_target, N = in->n_synergies, nd = in->n_dofs ? in->n_dofs : 3;
     res->n_target = T;
     res->n_synergies = N;
+    res->n_dofs = nd;
     msyn_param_set_copy(&res->calibrated, in->params);
     if (!(opt->refine_min_gain >= 0.0 && opt->refine_min_gain < 1.0))
         return msyn_fail(err, n, MSYN_EINVAL, "pipeline: refine_min_gain %g is not in [0, 1)",
                          opt->refine_min_gain);
+    if (nd < 1 || nd > MSYN_THROW_MAX_DOFS)
+        return msyn_fail(err, n, MSYN_EINVAL, "pipeline: %d driven DOF (1..%d)", nd,
+                         MSYN_THROW_MAX_DOFS);
+    for (int j = 0; j < nd; j++)
+        if (in->flexion_dof[j] < 0 || in->flexion_dof[j] >= in->skeleton->n_dof)
+            return msyn_fail(err, n, MSYN_EINVAL, "pipeline: driven DOF %d is not a DOF of the "
+                             "skeleton", in->flexion_dof[j]);
     int dof[MSYN_PARAMS_MAX_MUSCLES];
-    int rc = muscle_dofs(in, dof, err, n);
-    dJointID hinge[3];
-    for (int j = 0; j < 3; j++)
+    int rc = muscle_dofs(in, nd, dof, err, n);
+    dJointID hinge[MSYN_THROW_MAX_DOFS];
+    for (int j = 0; j < nd; j++)
         hinge[j] = in->skeleton->dof_joint[in->flexion_dof[j]];
     if (!rc)
-        rc = msyn_param_set_bind(&res->calibrated, in->dof_names, hinge, 3, err, n);
+        rc = msyn_param_set_bind(&res->calibrated, in->dof_names, hinge, nd, err, n);
     if (rc)
         return rc;
     msyn_model_def md = msyn_param_set_model_def(&res->calibrated);
@@ -184,7 +193,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     msyn_state *st = model ? msyn_state_create(model) : NULL;
     res->C_adapted = malloc(sizeof(double) * (size_t)T * (size_t)N);
     for (int s = 0; s < MSYN_PIPELINE_STAGES; s++)
-        res->stage[s].q = malloc(sizeof(double) * 3 * (size_t)T);
+        res->stage[s].q = malloc(sizeof(double) * (size_t)nd * (size_t)T);
     if (!st || !res->C_adapted || !res->stage[2].q || !res->stage[1].q || !res->stage[0].q) {
         msyn_state_destroy(st);
         msyn_model_destroy(model);
@@ -194,18 +203,18 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     msyn_throw_def td = {.skeleton = in->skeleton, .kinematics = in->kinematics,
                          .kinematics_rate = in->kinematics_rate,
                          .target_time = in->target_time, .target = in->target, .n_target = T,
-                         .dt = in->dt};
+                         .dt = in->dt, .n_dofs = nd};
     memcpy(td.flexion_dof, in->flexion_dof, sizeof in->flexion_dof);
     msyn_throw_sim sim;
     rc = msyn_throw_sim_init(&sim, &td, model, err, n);
-    const int all[3] = {1, 1, 1};
+    const int all[MSYN_THROW_MAX_DOFS] = {1, 1, 1, 1, 1, 1, 1};
     msyn_input_mode mode = opt->adapt.input;
     msyn_calibrate_options co = opt->calibrate;
     msyn_adapt_options ao = opt->adapt;
     co.input = mode;
     if (opt->balance_dofs) {
-        balanced_weights(in->target, T, ao.dof_weight);
-        for (int j = 0; j < 3; j++) // calibration weighs squared errors
+        balanced_weights(in->target, T, nd, ao.dof_weight);
+        for (int j = 0; j < nd; j++) // calibration weighs squared errors
             co.dof_weight[j] = ao.dof_weight[j] * ao.dof_weight[j];
     }
     memcpy(res->dof_weight, ao.dof_weight, sizeof res->dof_weight);
@@ -219,9 +228,9 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         // a raw replay that diverges is a result (the paper's activation mode with the
         // default muscles does), not an error: its scores are NaN, calibration goes on
         if (msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[0].q))
-            for (int i = 0; i < 3 * T; i++)
+            for (int i = 0; i < nd * T; i++)
                 res->stage[0].q[i] = NAN;
-        score(&res->stage[0], "raw", in->target, T, now() - t0), res->n_stages = 1;
+        score(&res->stage[0], "raw", in->target, T, nd, now() - t0), res->n_stages = 1;
     }
     // calibration (eq. 12)
     if (!rc) {
@@ -233,7 +242,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         if (!rc && msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[1].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "calibrated replay diverged");
         if (!rc)
-            score(&res->stage[1], "calibrated", in->target, T, now() - t0), res->n_stages = 2;
+            score(&res->stage[1], "calibrated", in->target, T, nd, now() - t0), res->n_stages = 2;
     }
     // C(t) adaptation (eq. 13) and filtering (eqs. 14-17)
     if (!rc) {
@@ -250,7 +259,7 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
         if (!rc && msyn_throw_sim_run(&sim, model, st, res->C_adapted, mode, res->stage[2].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "adapted replay diverged");
         if (!rc) {
-            score(&res->stage[2], "adapted", in->target, T, now() - t0), res->n_stages = 3;
+            score(&res->stage[2], "adapted", in->target, T, nd, now() - t0), res->n_stages = 3;
             res->c_correlation = msyn_correlation(in->C_init, 1, res->C_adapted, 1, T * N);
         }
     }

@@ -22,12 +22,14 @@ enum { MSYN_PIPELINE_STAGES = 3, MSYN_PIPELINE_MAX_PASSES = 8 };
 /// What to replay and with what.
 typedef struct msyn_pipeline_input {
     msyn_skeleton *skeleton;       ///< built, borrowed
-    int flexion_dof[3];            ///< its shoulder, elbow, wrist flexion DOF
-    const char *const *dof_names;  ///< the parameter file's names of those three joints
+    /// its muscle-driven DOF (hinges): by default shoulder, elbow, wrist flexion
+    int flexion_dof[MSYN_THROW_MAX_DOFS];
+    int n_dofs;                    ///< how many, 1..MSYN_THROW_MAX_DOFS; 0 means 3
+    const char *const *dof_names;  ///< the parameter file's names of those joints (n_dofs)
     const msyn_signal *kinematics; ///< every DOF (rad/m), or NULL
     const msyn_signal *kinematics_rate; ///< their rates, or NULL (differences are taken)
     const double *target_time;     ///< n_target uniform sample times (s)
-    const double *target;          ///< n_target x 3 recorded flexion angles q_d (rad)
+    const double *target;          ///< n_target x n_dofs recorded angles q_d (rad)
     int n_target;
     const msyn_param_set *params;  ///< initial muscle parameters (joints named, not bound)
     const double *W;               ///< n_muscles x N, rows in the params' muscle order
@@ -66,15 +68,16 @@ typedef struct msyn_pipeline_options {
 /// One stage's outcome.
 typedef struct msyn_stage {
     char name[16];         ///< "raw", "calibrated", "adapted"
-    double r2[3];          ///< 1 - SS_res/SS_tot per DOF against q_d
-    double rmse_deg[3];
+    double r2[MSYN_THROW_MAX_DOFS]; ///< 1 - SS_res/SS_tot per driven DOF against q_d
+    double rmse_deg[MSYN_THROW_MAX_DOFS];
     double seconds;
-    double *q;             ///< n_target x 3 simulated angles (rad)
+    double *q;             ///< n_target x n_dofs simulated angles (rad)
 } msyn_stage;
 
 /// Everything the pipeline found (owned: msyn_pipeline_result_free).
 typedef struct msyn_pipeline_result {
     int n_stages, n_target, n_synergies;
+    int n_dofs;                    ///< driven DOF (the input's, 3 if it said 0)
     msyn_stage stage[MSYN_PIPELINE_STAGES];
     msyn_param_set calibrated;     ///< P after calibration (the initial P if skipped)
     double *C_adapted;             ///< n_target x N (C_init if adaptation is skipped)
@@ -86,8 +89,8 @@ typedef struct msyn_pipeline_result {
     /// stage is the first calibration's, with C_init (the paper's stage).
     int passes;
     double pass_cost[MSYN_PIPELINE_MAX_PASSES]; ///< weighted whole-throw error after each (rad^2)
-    double dof_weight[3];          ///< the adaptation's factors on each DOF's errors
-    double calibrate_dof_weight[3]; ///< the calibration's, on each DOF's squared errors
+    double dof_weight[MSYN_THROW_MAX_DOFS];          ///< the adaptation's factors on each DOF's errors
+    double calibrate_dof_weight[MSYN_THROW_MAX_DOFS]; ///< the calibration's, on each DOF's squared errors
     double total_seconds;
 } msyn_pipeline_result;
 

@@ -15,6 +15,7 @@
 
 #include "adapt.h"
 #include "calibrate.h"
+#include "pipeline.h"
 #include "skeleton_table.h"
 
 enum { T = 31, N = 2, M = 4, D = 2 };
@@ -36,6 +37,12 @@ static const double W[M * N] = {
     0.1, 1.0, // triceps: elbow extensor
 };
 static const int muscle_dof[M] = {0, 0, 0, 1};
+
+static void close_enough(double got, double want, double tol)
+{
+    if (!(fabs(got - want) <= tol))
+        fail_msg("got %.17g, want %.17g (tolerance %g)", got, want, tol);
+}
 
 static int setup(void **state)
 {
@@ -203,10 +210,68 @@ static void refuses_bad_dof_sets(void **state)
     assert_non_null(strstr(err, "r_shoulder_flexion driven twice"));
 }
 
+// The whole pipeline on the two driven DOF, with one-DOF muscles from a
+// parameter set (the biceps on the shoulder here: a model unlike the one that
+// made the target, so calibration and adaptation have work to do).
+static void pipeline_two_dofs(void **state)
+{
+    rig *r = *state;
+    msyn_param_set ps = {.activation = msyn_default_activation_params()};
+    const char *dof_names[D] = {"shoulder_flexion", "elbow_flexion"};
+    for (int i = 0; i < M; i++) {
+        msyn_muscle_def d = msyn_default_muscle_def();
+        const msyn_mt_params *p = &r->model->params[i];
+        d.name = r->model->name[i];
+        d.f0 = p->f0, d.l_opt = p->l_opt, d.l_tendon = p->l_tendon, d.l_rest = p->l_rest;
+        d.moment_arm = p->moment_arm, d.q_rest = p->q_rest;
+        assert_int_equal(msyn_param_set_add(&ps, &d, dof_names[muscle_dof[i]]), 0);
+    }
+    msyn_pipeline_input in = {.skeleton = r->sk, .n_dofs = D, .dof_names = dof_names,
+                              .target_time = r->time, .target = r->target, .n_target = T,
+                              .params = &ps, .W = W, .n_synergies = N, .C_init = r->C_true,
+                              .dt = 0.002};
+    memcpy(in.flexion_dof, r->dof, sizeof r->dof);
+    msyn_pipeline_options o = msyn_default_pipeline_options();
+    o.calibrate.max_evals = 60, o.calibrate.torque_fit_evals = 200;
+    o.adapt.input = MSYN_INPUT_ACTIVATION; // as the target was made
+    o.adapt.max_evals = 30, o.adapt.horizon = 4;
+    o.passes = 1;
+    msyn_pipeline_result res;
+    char err[256] = "";
+    if (msyn_pipeline_run(&in, &o, &res, err, sizeof err))
+        fail_msg("%s", err);
+    assert_int_equal(res.n_dofs, D);
+    assert_int_equal(res.n_stages, 3);
+    for (int j = 0; j < D; j++)
+        if (!(res.stage[2].r2[j] > 0.95))
+            fail_msg("adapted r2[%d] = %.4f (raw %.4f, calibrated %.4f)", j, res.stage[2].r2[j],
+                     res.stage[0].r2[j], res.stage[1].r2[j]);
+    // each stage's r2 is that of its q, n_target x 2 (recomputed here by hand)
+    for (int st = 0; st < 3; st++)
+        for (int j = 0; j < D; j++) {
+            double mean = 0, ss_tot = 0, ss_res = 0;
+            for (int k = 0; k < T; k++)
+                mean += r->target[D * k + j] / T;
+            for (int k = 0; k < T; k++) {
+                double e = res.stage[st].q[D * k + j] - r->target[D * k + j];
+                ss_res += e * e;
+                ss_tot += (r->target[D * k + j] - mean) * (r->target[D * k + j] - mean);
+            }
+            close_enough(res.stage[st].r2[j], 1 - ss_res / ss_tot, 1e-9);
+        }
+    msyn_pipeline_result_free(&res);
+    // a muscle on a DOF that is not driven
+    snprintf(ps.joints[3], sizeof ps.joints[3], "wrist_flexion");
+    assert_int_equal(msyn_pipeline_run(&in, &o, &res, err, sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "muscle triceps: joint wrist_flexion is not a driven DOF"));
+    msyn_pipeline_result_free(&res);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(two_driven_dofs_run), cmocka_unit_test(adapt_two_dofs),
-        cmocka_unit_test(calibrate_two_dofs), cmocka_unit_test(refuses_bad_dof_sets)};
+        cmocka_unit_test(calibrate_two_dofs), cmocka_unit_test(refuses_bad_dof_sets),
+        cmocka_unit_test(pipeline_two_dofs)};
     return cmocka_run_group_tests(tests, setup, teardown);
 }
