@@ -659,6 +659,16 @@ static int load_inputs(const msyn_job *job, inputs *in)
         for (int j = 0; !status && j < 3; j++)
             in->flex[j] = msyn_skeleton_find_dof(in->sk, msyn_skeleton_flexion_dofs[j]);
     }
+    if (!status && job->params) { // unknown DOF, sign-changing moment arms: before any work
+        dJointID hinge[3];
+        char why[400];
+        for (int j = 0; j < 3; j++)
+            hinge[j] = in->sk->dof_joint[in->flex[j]];
+        if (msyn_param_set_check(&in->params, msyn_arm_dof_names, hinge, 3, why, sizeof why)) {
+            snprintf(err, sizeof err, "%s: %s", job->params, why);
+            status = bad(job, err);
+        }
+    }
     if (!status && (job->kinematics || job->bvh))
         status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in->sk, in->t_offset,
                                       in->t[in->n_target - 1], in->dt, job->hold_arm, &in->kin);

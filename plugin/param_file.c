@@ -9,16 +9,41 @@
 #include <stdlib.h>
 #include <string.h>
 
+// Point muscle i's name, arms and their DOF names at the set's own storage.
+static void own_pointers(msyn_param_set *ps, int i)
+{
+    ps->muscles[i].name = ps->names[i];
+    if (ps->muscles[i].n_arms > 0) {
+        ps->muscles[i].arms = ps->arms[i];
+        for (int k = 0; k < ps->muscles[i].n_arms; k++)
+            ps->arms[i][k].dof_name = ps->arm_dofs[i][k];
+    }
+}
+
 int msyn_param_set_add(msyn_param_set *ps, const msyn_muscle_def *def, const char *joint_name)
 {
+    int na = def->n_arms > 0 ? def->n_arms : 0;
     if (ps->n_muscles >= MSYN_PARAMS_MAX_MUSCLES || !def->name ||
-        strlen(def->name) >= MSYN_NAME_MAX || strlen(joint_name) >= MSYN_NAME_MAX)
+        strlen(def->name) >= MSYN_NAME_MAX || na > MSYN_PARAMS_MAX_ARMS || (na && !def->arms))
         return MSYN_EINVAL;
+    if (na)
+        joint_name = def->arms[0].dof_name;
+    if (!joint_name || strlen(joint_name) >= MSYN_NAME_MAX)
+        return MSYN_EINVAL;
+    for (int k = 0; k < na; k++)
+        if (!def->arms[k].dof_name || strlen(def->arms[k].dof_name) >= MSYN_NAME_MAX)
+            return MSYN_EINVAL;
     int i = ps->n_muscles++;
     strcpy(ps->names[i], def->name);
     strcpy(ps->joints[i], joint_name);
     ps->muscles[i] = *def;
-    ps->muscles[i].name = ps->names[i];
+    for (int k = 0; k < na; k++) {
+        ps->arms[i][k] = def->arms[k];
+        strcpy(ps->arm_dofs[i][k], def->arms[k].dof_name);
+    }
+    if (!na)
+        ps->muscles[i].arms = NULL, ps->muscles[i].n_arms = 0;
+    own_pointers(ps, i);
     return 0;
 }
 
@@ -28,7 +53,7 @@ void msyn_param_set_copy(msyn_param_set *dst, const msyn_param_set *src)
         return;
     memcpy(dst, src, sizeof *dst);
     for (int i = 0; i < dst->n_muscles; i++)
-        dst->muscles[i].name = dst->names[i];
+        own_pointers(dst, i);
 }
 
 // Line and column (1-based) of byte offset off in text.
@@ -104,6 +129,91 @@ static int read_activation(json_object *root, const char *path, msyn_activation_
     return rc;
 }
 
+// "moment_arms": {DOF: r or [c0, c1, ...]} and "q_rest_deg": one number or
+// {DOF: deg}, into d's arms (n_arms of them, in the file's order).
+static int read_arms(json_object *o, const char *path, const char *where, msyn_moment_arm_def *arms,
+                     char (*dofs)[MSYN_NAME_MAX], int *n_arms, char *err, size_t n)
+{
+    json_object *ma, *qr;
+    json_object_object_get_ex(o, "moment_arms", &ma);
+    if (!json_object_is_type(ma, json_type_object))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s.moment_arms: must be an object "
+                         "{\"DOF\": r or [c0, c1, ...], ...}", path, where);
+    int na = 0;
+    if (json_object_object_length(ma) == 0)
+        return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.moment_arms: names no DOF (a muscle needs "
+                         "at least one)", path, where);
+    if (json_object_object_length(ma) > MSYN_PARAMS_MAX_ARMS)
+        return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.moment_arms: more than %d DOF", path, where,
+                         MSYN_PARAMS_MAX_ARMS);
+    if (!json_object_object_get_ex(o, "q_rest_deg", &qr))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: missing \"q_rest_deg\"", path, where);
+    int qr_each = json_object_is_type(qr, json_type_object);
+    if (!qr_each && !json_object_is_type(qr, json_type_double) && !json_object_is_type(qr, json_type_int))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s.q_rest_deg: must be a number or an object "
+                         "with moment_arms' DOF", path, where);
+    json_object_object_foreach(ma, dof, val) {
+        msyn_moment_arm_def *a = &arms[na];
+        *a = (msyn_moment_arm_def){.axis_sign = 1};
+        char field[MSYN_NAME_MAX + 80];
+        snprintf(field, sizeof field, "%s.moment_arms.%s", where, dof);
+        if (!dof[0] || strlen(dof) >= MSYN_NAME_MAX)
+            return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.moment_arms: DOF name \"%s\" must have "
+                             "1..%d characters", path, where, dof, MSYN_NAME_MAX - 1);
+        if (json_object_is_type(val, json_type_double) || json_object_is_type(val, json_type_int)) {
+            a->n_coef = 1, a->coef[0] = json_object_get_double(val);
+        } else if (json_object_is_type(val, json_type_array)) {
+            size_t len = json_object_array_length(val);
+            if (len < 1 || len > MSYN_MOMENT_ARM_TERMS)
+                return msyn_fail(err, n, MSYN_EINVAL, "%s: %s: %zu coefficients, 1..%d expected",
+                                 path, field, len, MSYN_MOMENT_ARM_TERMS);
+            for (size_t c = 0; c < len; c++) {
+                json_object *v = json_object_array_get_idx(val, c);
+                if (!json_object_is_type(v, json_type_double) && !json_object_is_type(v, json_type_int))
+                    return msyn_fail(err, n, MSYN_EPARSE, "%s: %s[%zu]: must be a number", path,
+                                     field, c);
+                a->coef[c] = json_object_get_double(v);
+            }
+            a->n_coef = (int)len;
+        } else {
+            return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: must be a number (m) or an array of "
+                             "polynomial coefficients", path, field);
+        }
+        for (int c = 0; c < a->n_coef; c++)
+            if (!isfinite(a->coef[c]))
+                return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: must be finite", path, field);
+        if (a->n_coef == 1 && a->coef[0] == 0.0)
+            return msyn_fail(err, n, MSYN_EINVAL, "%s: %s: a zero moment arm", path, field);
+        double q_deg;
+        if (qr_each) {
+            char qwhere[MSYN_NAME_MAX + 48];
+            snprintf(qwhere, sizeof qwhere, "%s.q_rest_deg", where);
+            int rc = number(qr, path, qwhere, dof, &q_deg, err, n);
+            if (rc)
+                return rc;
+        } else {
+            q_deg = json_object_get_double(qr);
+        }
+        if (!isfinite(q_deg) || fabs(q_deg) > 180.0)
+            return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.q_rest_deg: %g is outside [-180, 180]",
+                             path, where, q_deg);
+        a->q_rest = q_deg * M_PI / 180.0;
+        strcpy(dofs[na], dof);
+        a->dof_name = dofs[na];
+        na++;
+    }
+    if (qr_each) {
+        json_object_object_foreach(qr, key, v) {
+            (void)v;
+            if (!json_object_object_get_ex(ma, key, NULL))
+                return msyn_fail(err, n, MSYN_EPARSE, "%s: %s.q_rest_deg: \"%s\" is not one of "
+                                 "moment_arms' DOF", path, where, key);
+        }
+    }
+    *n_arms = na;
+    return 0;
+}
+
 static int read_muscle(json_object *o, int i, const char *path, msyn_param_set *ps, char *err,
                        size_t n)
 {
@@ -113,24 +223,46 @@ static int read_muscle(json_object *o, int i, const char *path, msyn_param_set *
         return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: must be an object", path, where);
     static const char *const keys[] = {"name", "joint", "f0", "l_opt", "l_tendon", "l_rest",
                                        "moment_arm", "q_rest_deg", "v_max", "curves",
-                                       "moment_arm_slope", NULL};
-    const char *name, *joint, *curves;
+                                       "moment_arm_slope", "moment_arms", NULL};
+    const char *name, *joint = NULL, *curves;
     msyn_muscle_def d = msyn_default_muscle_def();
-    double q_rest_deg;
+    msyn_moment_arm_def arms[MSYN_PARAMS_MAX_ARMS];
+    char dofs[MSYN_PARAMS_MAX_ARMS][MSYN_NAME_MAX];
+    double q_rest_deg = 0.0;
+    int has_arms = json_object_object_get_ex(o, "moment_arms", NULL);
     int rc = known_keys(o, keys, path, where, err, n);
     if (!rc)
         rc = text(o, path, where, "name", &name, err, n);
-    if (!rc)
+    if (!rc && has_arms) {
+        static const char *const one_dof[] = {"joint", "moment_arm", "moment_arm_slope"};
+        for (int k = 0; k < 3 && !rc; k++)
+            if (json_object_object_get_ex(o, one_dof[k], NULL))
+                rc = msyn_fail(err, n, MSYN_EPARSE, "%s: %s.%s: not with \"moment_arms\" (they "
+                               "give each DOF's moment arm)", path, where, one_dof[k]);
+    } else if (!rc && !json_object_object_get_ex(o, "joint", NULL)) {
+        rc = msyn_fail(err, n, MSYN_EPARSE, "%s: %s: missing \"joint\" or \"moment_arms\" (a "
+                       "muscle needs at least one DOF)", path, where);
+    } else if (!rc) {
         rc = text(o, path, where, "joint", &joint, err, n);
+    }
     if (!rc)
         rc = text(o, path, where, "curves", &curves, err, n);
     double *dst[] = {&d.f0, &d.l_opt, &d.l_tendon, &d.l_rest, &d.moment_arm, &q_rest_deg, &d.v_max};
     for (int k = 0; k < 7 && !rc; k++)
-        rc = number(o, path, where, keys[k + 2], dst[k], err, n);
-    if (!rc && json_object_object_get_ex(o, "moment_arm_slope", NULL))
+        if (!has_arms || (k != 4 && k != 5))
+            rc = number(o, path, where, keys[k + 2], dst[k], err, n);
+    if (!rc && !has_arms && json_object_object_get_ex(o, "moment_arm_slope", NULL))
         rc = number(o, path, where, "moment_arm_slope", &d.moment_arm_slope, err, n);
+    if (!rc && has_arms)
+        rc = read_arms(o, path, where, arms, dofs, &d.n_arms, err, n);
     if (rc)
         return rc;
+    if (has_arms) {
+        d.arms = arms;
+        joint = dofs[0];
+        d.moment_arm = msyn_poly_moment_arm(arms[0].coef, arms[0].n_coef, arms[0].q_rest);
+        q_rest_deg = arms[0].q_rest * 180.0 / M_PI;
+    }
     if (!name[0] || strlen(name) >= MSYN_NAME_MAX)
         return msyn_fail(err, n, MSYN_EINVAL, "%s: %s.name: must have 1..%d characters", path, where,
                          MSYN_NAME_MAX - 1);
@@ -210,15 +342,33 @@ static json_object *to_json(const msyn_param_set *ps)
         const msyn_muscle_def *d = &ps->muscles[i];
         json_object *m = json_object_new_object();
         json_object_object_add(m, "name", json_object_new_string(ps->names[i]));
-        json_object_object_add(m, "joint", json_object_new_string(ps->joints[i]));
+        if (!d->n_arms)
+            json_object_object_add(m, "joint", json_object_new_string(ps->joints[i]));
         json_object_object_add(m, "f0", json_object_new_double(d->f0));
         json_object_object_add(m, "l_opt", json_object_new_double(d->l_opt));
         json_object_object_add(m, "l_tendon", json_object_new_double(d->l_tendon));
         json_object_object_add(m, "l_rest", json_object_new_double(d->l_rest));
-        json_object_object_add(m, "moment_arm", json_object_new_double(d->moment_arm));
-        if (d->moment_arm_slope != 0.0)
-            json_object_object_add(m, "moment_arm_slope", json_object_new_double(d->moment_arm_slope));
-        json_object_object_add(m, "q_rest_deg", json_object_new_double(d->q_rest * 180.0 / M_PI));
+        if (d->n_arms) { // each DOF's r: a number, or the polynomial's coefficients
+            json_object *ma = json_object_new_object(), *qr = json_object_new_object();
+            for (int k = 0; k < d->n_arms; k++) {
+                const msyn_moment_arm_def *a = &ps->arms[i][k];
+                json_object *r = a->n_coef == 1 ? json_object_new_double(a->coef[0])
+                                                : json_object_new_array();
+                for (int c = 0; a->n_coef > 1 && c < a->n_coef; c++)
+                    json_object_array_add(r, json_object_new_double(a->coef[c]));
+                json_object_object_add(ma, ps->arm_dofs[i][k], r);
+                json_object_object_add(qr, ps->arm_dofs[i][k],
+                                       json_object_new_double(a->q_rest * 180.0 / M_PI));
+            }
+            json_object_object_add(m, "moment_arms", ma);
+            json_object_object_add(m, "q_rest_deg", qr);
+        } else {
+            json_object_object_add(m, "moment_arm", json_object_new_double(d->moment_arm));
+            if (d->moment_arm_slope != 0.0)
+                json_object_object_add(m, "moment_arm_slope",
+                                       json_object_new_double(d->moment_arm_slope));
+            json_object_object_add(m, "q_rest_deg", json_object_new_double(d->q_rest * 180.0 / M_PI));
+        }
         json_object_object_add(m, "v_max", json_object_new_double(d->v_max));
         json_object_object_add(m, "curves", json_object_new_string(msyn_curve_set_name(d->curves)));
         json_object_array_add(arr, m);
@@ -257,19 +407,26 @@ int msyn_param_set_write(const char *path, const msyn_param_set *ps, char *err, 
 int msyn_param_set_bind(msyn_param_set *ps, const char *const *names, const dJointID *joints,
                         int n_joints, char *err, size_t n)
 {
+    char known[256] = "";
+    for (int j = 0; j < n_joints; j++)
+        snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", j ? ", " : "",
+                 names[j]);
     for (int i = 0; i < ps->n_muscles; i++) {
-        int k = 0;
-        while (k < n_joints && strcmp(names[k], ps->joints[i]) != 0)
-            k++;
-        if (k == n_joints) {
-            char known[256] = "";
-            for (int j = 0; j < n_joints; j++)
-                snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", j ? ", " : "",
-                         names[j]);
-            return msyn_fail(err, n, MSYN_EINVAL, "muscles[%d] (%s).joint: \"%s\" is not one of %s",
-                             i, ps->names[i], ps->joints[i], known);
+        int na = ps->muscles[i].n_arms;
+        for (int a = 0; a < (na ? na : 1); a++) {
+            const char *want = na ? ps->arm_dofs[i][a] : ps->joints[i];
+            int k = 0;
+            while (k < n_joints && strcmp(names[k], want) != 0)
+                k++;
+            if (k == n_joints)
+                return msyn_fail(err, n, MSYN_EINVAL, "muscles[%d] (%s).%s: \"%s\" is not one "
+                                 "of %s", i, ps->names[i], na ? "moment_arms" : "joint", want,
+                                 known);
+            if (na)
+                ps->arms[i][a].joint = joints[k];
+            else
+                ps->muscles[i].joint = joints[k];
         }
-        ps->muscles[i].joint = joints[k];
     }
     return 0;
 }
@@ -281,4 +438,22 @@ msyn_model_def msyn_param_set_model_def(const msyn_param_set *ps)
     md.n_muscles = ps->n_muscles;
     md.activation = ps->activation;
     return md;
+}
+
+int msyn_param_set_check(const msyn_param_set *ps, const char *const *names,
+                         const dJointID *joints, int n_joints, char *err, size_t n)
+{
+    msyn_param_set *copy = malloc(sizeof *copy);
+    if (!copy)
+        return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    msyn_param_set_copy(copy, ps);
+    int rc = msyn_param_set_bind(copy, names, joints, n_joints, err, n);
+    if (!rc) {
+        msyn_model_def md = msyn_param_set_model_def(copy);
+        msyn_model *m = msyn_model_create(&md, err, n);
+        rc = m ? 0 : MSYN_EINVAL;
+        msyn_model_destroy(m);
+    }
+    free(copy);
+    return rc;
 }
