@@ -134,8 +134,13 @@ static int channel_map(const msyn_job *job, const msyn_table *t, const char *pat
         for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save), k++) {
             char *eq = strchr(tok, '=');
             int m = eq ? model_index(eq + 1) : -1;
-            if (!eq || m < 0) {
+            if (!eq) {
                 snprintf(err, sizeof err, "--channels: '%s' is not CHANNEL=m1..m6", tok);
+                return bad(job, err);
+            }
+            if (m < 0) {
+                snprintf(err, sizeof err, "--channels: '%s': the model has no muscle '%s' (its "
+                         "muscles: m1, m2, m3, m4, m5, m6)", tok, eq + 1);
                 return bad(job, err);
             }
             *eq = '\0';

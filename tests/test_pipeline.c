@@ -261,11 +261,37 @@ static void bad_input(void **s)
                      " {\"name\": \"m6\", \"joint\": \"wrist_flexion\", \"f0\": 192.9, \"l_opt\": 0.0622,"
                      " \"l_tendon\": 0.2285, \"l_rest\": 0.0622, \"moment_arm\": -0.01, \"q_rest_deg\": 0,"
                      " \"v_max\": 10, \"curves\": \"degroote2016\"}]}");
+    // the six defaults with m3 given as %s: a sign-changing polynomial, no DOF
+    static const char six[] =
+        "{\"activation\": {\"tau_ne\": 0.001, \"tau_act\": 0.05, \"tau_deact\": 0.05}, \"muscles\": ["
+        "{\"name\": \"m1\", \"joint\": \"shoulder_flexion\", \"f0\": 1218.9, \"l_opt\": 0.0976,"
+        " \"l_tendon\": 0.093, \"l_rest\": 0.0976, \"moment_arm\": 0.025, \"q_rest_deg\": 45,"
+        " \"v_max\": 10, \"curves\": \"degroote2016\"},"
+        "{\"name\": \"m2\", \"joint\": \"shoulder_flexion\", \"f0\": 201.6, \"l_opt\": 0.1367,"
+        " \"l_tendon\": 0.038, \"l_rest\": 0.1367, \"moment_arm\": -0.02, \"q_rest_deg\": 45,"
+        " \"v_max\": 10, \"curves\": \"degroote2016\"},"
+        "{\"name\": \"m3\", %s \"f0\": 525.1, \"l_opt\": 0.1157, \"l_tendon\": 0.2723,"
+        " \"l_rest\": 0.1157, \"q_rest_deg\": 60, \"v_max\": 10, \"curves\": \"degroote2016\"},"
+        "{\"name\": \"m4\", \"joint\": \"elbow_flexion\", \"f0\": 771.8, \"l_opt\": 0.134,"
+        " \"l_tendon\": 0.143, \"l_rest\": 0.134, \"moment_arm\": -0.022, \"q_rest_deg\": 60,"
+        " \"v_max\": 10, \"curves\": \"degroote2016\"},"
+        "{\"name\": \"m5\", \"joint\": \"wrist_flexion\", \"f0\": 407.9, \"l_opt\": 0.0628,"
+        " \"l_tendon\": 0.244, \"l_rest\": 0.0628, \"moment_arm\": 0.015, \"q_rest_deg\": 0,"
+        " \"v_max\": 10, \"curves\": \"degroote2016\"},"
+        "{\"name\": \"m6\", \"joint\": \"wrist_flexion\", \"f0\": 192.9, \"l_opt\": 0.0622,"
+        " \"l_tendon\": 0.2285, \"l_rest\": 0.0622, \"moment_arm\": -0.01, \"q_rest_deg\": 0,"
+        " \"v_max\": 10, \"curves\": \"degroote2016\"}]}";
+    char text[4096];
+    snprintf(text, sizeof text, six, "\"moment_arms\": {\"shoulder_flexion\": 0.01, "
+             "\"elbow_flexion\": [0.03, -0.02]},");
+    put("sign.json", text);
+    snprintf(text, sizeof text, six, "\"moment_arms\": {},");
+    put("nodof.json", text);
     const char *twin = "models/data/twin";
     struct {
         char args[800];
         const char *message;
-    } cases[10];
+    } cases[13];
     int n = 0;
     snprintf(cases[n].args, 800, "--target %s/short.csv --synergies %s/Wok.csv --coeffs %s/C.csv", test_dir, test_dir, test_dir);
     cases[n++].message = "shorter than two control intervals";
@@ -279,6 +305,16 @@ static void bad_input(void **s)
     cases[n++].message = "sampled at 500 Hz; raw EMG needs >= 1 kHz";
     snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --channels DeltA=m1", twin, twin);
     cases[n++].message = "--channels: no channel feeds muscle m2";
+    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --channels "
+             "DeltA=deltoid_anterior", twin, twin);
+    cases[n++].message = "--channels: 'DeltA=deltoid_anterior': the model has no muscle "
+                         "'deltoid_anterior'";
+    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --params %s/sign.json",
+             twin, twin, test_dir);
+    cases[n++].message = "sign.json: muscle m3: moment arm on DOF elbow_flexion changes sign";
+    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --params %s/nodof.json",
+             twin, twin, test_dir);
+    cases[n++].message = "nodof.json: muscles[2].moment_arms: names no DOF";
     snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/Wok.csv --coeffs %s/C.csv --params %s/huge.json --kinematics %s/kinematics.csv", twin, test_dir, test_dir, test_dir, twin);
     cases[n++].message = "diverged";
     snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --mode sideways", twin, twin);
