@@ -134,8 +134,13 @@ static int channel_map(const msyn_job *job, const msyn_table *t, const char *pat
         for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save), k++) {
             char *eq = strchr(tok, '=');
             int m = eq ? model_index(eq + 1) : -1;
-            if (!eq || m < 0) {
+            if (!eq) {
                 snprintf(err, sizeof err, "--channels: '%s' is not CHANNEL=m1..m6", tok);
+                return bad(job, err);
+            }
+            if (m < 0) {
+                snprintf(err, sizeof err, "--channels: '%s': the model has no muscle '%s' (its "
+                         "muscles: m1, m2, m3, m4, m5, m6)", tok, eq + 1);
                 return bad(job, err);
             }
             *eq = '\0';
@@ -658,6 +663,16 @@ static int load_inputs(const msyn_job *job, inputs *in)
             status = MSYN_EXIT_INTERNAL, say(job, err);
         for (int j = 0; !status && j < 3; j++)
             in->flex[j] = msyn_skeleton_find_dof(in->sk, msyn_skeleton_flexion_dofs[j]);
+    }
+    if (!status && job->params) { // unknown DOF, sign-changing moment arms: before any work
+        dJointID hinge[3];
+        char why[400];
+        for (int j = 0; j < 3; j++)
+            hinge[j] = in->sk->dof_joint[in->flex[j]];
+        if (msyn_param_set_check(&in->params, msyn_arm_dof_names, hinge, 3, why, sizeof why)) {
+            snprintf(err, sizeof err, "%s: %s", job->params, why);
+            status = bad(job, err);
+        }
     }
     if (!status && (job->kinematics || job->bvh))
         status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in->sk, in->t_offset,
