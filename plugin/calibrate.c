@@ -57,15 +57,25 @@ typedef struct problem {
     // angles and rates, the required torques and each muscle's activation
     const double *fit_q, *fit_qd, *fit_tau, *fit_act;
     double fit_w[MSYN_THROW_MAX_DOFS];
+    int load_var;      // index of the load's mass in x, or -1
+    double load_m0;    // its mass before
 } problem;
+
+// The variables: three per muscle, one per DOF, the load's mass if calibrated.
+static int n_vars(const problem *p) { return 3 * p->n_muscles + p->n_dofs + (p->load_var >= 0); }
 
 // Whether muscle i's moment arms are polynomials of its DOF (fixed geometry).
 static int has_arms(const msyn_model *m, int i) { return m->arm_n_coef[m->arm_start[i]] > 0; }
 
-// x in [0, 1]^n: per muscle (log F0, l_mr/l_o, log |r|), then per DOF q_r.
+// x in [0, 1]^n: per muscle (log F0, l_mr/l_o, log |r|), then per DOF q_r,
+// then the load's log mass.
 static void apply(problem *p, const double *x)
 {
     const msyn_calibrate_options *o = p->opt;
+    if (p->load_var >= 0) {
+        const double *r = o->load_mass_range;
+        msyn_hand_load_set_mass(p->sim->def.load, r[0] * pow(r[1] / r[0], x[p->load_var]), NULL, 0);
+    }
     for (int m = 0; m < p->n_muscles; m++) {
         msyn_mt_params q = p->init[m];
         const double *xm = x + 3 * m;
@@ -99,7 +109,11 @@ static void initial_x(const problem *p, double *x)
         double hi = fmin(M_PI, p->q_init[k] + o->q_rest_span);
         x[3 * p->n_muscles + k] = (p->q_init[k] - lo) / (hi - lo);
     }
-    for (int i = 0; i < 3 * p->n_muscles + p->n_dofs; i++)
+    if (p->load_var >= 0) {
+        const double *r = o->load_mass_range;
+        x[p->load_var] = log(p->load_m0 / r[0]) / log(r[1] / r[0]);
+    }
+    for (int i = 0; i < n_vars(p); i++)
         x[i] = fmin(1.0, fmax(0.0, x[i]));
 }
 
@@ -149,7 +163,7 @@ static double torque_objective(unsigned n, const double *x, double *grad, void *
 static int solve(problem *p, double *x, nlopt_func f, int max_evals, msyn_calibrate_result *res,
                  char *err, size_t n)
 {
-    unsigned dim = (unsigned)(3 * p->n_muscles + p->n_dofs);
+    unsigned dim = (unsigned)n_vars(p);
     double lo[64], hi[64];
     for (unsigned i = 0; i < dim; i++)
         lo[i] = 0.0, hi[i] = 1.0;
@@ -259,6 +273,11 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
         if (!(opt->dof_weight[j] >= 0.0 && isfinite(opt->dof_weight[j])))
             return msyn_fail(err, n, MSYN_EINVAL, "calibrate: dof_weight[%d] = %g must be "
                              "finite and >= 0", j, opt->dof_weight[j]);
+    const double *lr = opt->load_mass_range;
+    int load = sim->def.load && !(lr[0] == 0 && lr[1] == 0);
+    if (load && !(lr[0] > 0 && lr[1] > lr[0] && isfinite(lr[1])))
+        return msyn_fail(err, n, MSYN_EINVAL, "calibrate: load_mass_range = [%g, %g] kg must "
+                         "have 0 < lo < hi", lr[0], lr[1]);
     double *q_out = malloc(sizeof(double) * (size_t)nd * (size_t)sim->def.n_target);
     if (!q_out)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
@@ -274,7 +293,7 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
     int rounds = opt->mode == MSYN_CALIBRATE_JOINT ? 1 : nd;
     for (int round = 0; round < rounds && !rc; round++) {
         problem p = {.sim = sim, .model = model, .state = state, .C = C, .opt = opt,
-                     .muscle_dof = muscle_dof, .q_out = q_out, .best = INFINITY};
+                     .muscle_dof = muscle_dof, .q_out = q_out, .best = INFINITY, .load_var = -1};
         for (int j = 0; j < nd; j++) {
             p.driven[j] = opt->mode == MSYN_CALIBRATE_JOINT || j == round;
             p.weight[j] = p.driven[j] ? opt->dof_weight[j] : 0.0;
@@ -293,6 +312,10 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
                         p.q_init[p.n_dofs] = p.init[m].q_rest;
                 p.n_dofs++;
             }
+        if (load) {
+            p.load_var = 3 * p.n_muscles + p.n_dofs;
+            p.load_m0 = msyn_hand_load_get_def(sim->def.load)->mass;
+        }
         msyn_throw_sim_set_driven(sim, p.driven);
         double x[64], x_fit[64];
         initial_x(&p, x);
@@ -313,6 +336,7 @@ int msyn_calibrate(msyn_throw_sim *sim, msyn_model *model, msyn_state *state, co
     free_fit(&fit);
     msyn_throw_sim_set_driven(sim, all);
     res->cost_final = msyn_throw_cost(sim, model, state, C, opt->input, opt->dof_weight, q_out);
+    res->load_mass = sim->def.load ? msyn_hand_load_get_def(sim->def.load)->mass : 0.0;
     free(q_out);
     return rc;
 }

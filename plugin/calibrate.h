@@ -1,7 +1,8 @@
 // Muscle parameter calibration (paper eq. 12): P = {F0, l_mr, r} per muscle and
 // q_r per DOF, minimising sum_t sum_k w_k (q_k(t) - q_dk(t))^2 (w = 1: eq. 12) over whole-throw
 // simulations driven by fixed synergies, within eq. 12's bounds (moment-arm
-// sign fixed by the muscle's action). NLopt's BOBYQA (Powell): bounded,
+// sign fixed by the muscle's action), and optionally the mass of a load held
+// in the hand (plugin/hand_load.h). NLopt's BOBYQA (Powell): bounded,
 // derivative-free, built for smooth noise-free objectives such as a
 // deterministic simulation, and frugal in evaluations. Forward-dynamics error
 // surfaces are rugged (a small change early in a throw moves everything
@@ -34,6 +35,10 @@ typedef struct msyn_calibrate_options {
     double xtol_rel;       ///< stop when a step changes every scaled variable by less
     msyn_input_mode input; ///< how W C drives the muscles
     double dof_weight[MSYN_THROW_MAX_DOFS]; ///< factor on each driven DOF's squared error (all 1: plain rad^2)
+    /// With a hand load in the sim (def.load): its mass is calibrated too, within
+    /// [lo, hi] kg (log scale; 0 < lo < hi), starting from its current mass
+    /// clamped into them. {0, 0} (the default): the mass stays.
+    double load_mass_range[2];
     /// Called after each evaluation with the DOF (-1 joint), count and best cost.
     void (*progress)(void *ctx, int dof, int evals, double best);
     void *progress_ctx;
@@ -44,6 +49,7 @@ typedef struct msyn_calibrate_result {
     int evals;
     double cost_initial, cost_final; ///< sum of weighted squared errors (rad^2)
     int nlopt_status;                ///< NLopt's return code of the last optimisation
+    double load_mass;                ///< the hand load's mass at the end (kg), 0 without one
 } msyn_calibrate_result;
 
 /// F0 x [0.25, 4], |r| x [0.5, 2], q_r +- 90 deg, 1500 evaluations, xtol 1e-4, joint mode.

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "arm_muscles.h"
+#include "calibrate.h"
 #include "errors.h"
 #include "hand_load.h"
 #include "ode_world.h"
@@ -334,6 +335,42 @@ static void rollout_team_replicas_carry_the_load(void **s)
     arm_free(&a);
 }
 
+// Calibration finds the load's mass: a target made with 2 kg in the hand,
+// the muscles' F0, r and q_r held, calibration from 1 kg within [0.5, 4] kg.
+static void calibration_finds_the_mass(void **s)
+{
+    (void)s;
+    arm_rig a;
+    arm_make(&a);
+    static double truth[3 * T];
+    assert_int_equal(msyn_hand_load_set_mass(a.load, 2.0, NULL, 0), 0);
+    assert_int_equal(msyn_throw_sim_run(&a.sim, a.model, a.st, a.C, MSYN_INPUT_ACTIVATION, truth), 0);
+    a.sim.def.target = truth;
+    assert_int_equal(msyn_hand_load_set_mass(a.load, 1.0, NULL, 0), 0);
+    msyn_calibrate_options o = msyn_default_calibrate_options();
+    o.f0_range[0] = o.f0_range[1] = 1.0;
+    o.r_range[0] = o.r_range[1] = 1.0;
+    o.q_rest_span = 0.0;
+    o.torque_fit_evals = 0;
+    o.max_evals = 600;
+    o.load_mass_range[0] = 0.5, o.load_mass_range[1] = 4.0;
+    int muscle_dof[MSYN_ARM_MUSCLES];
+    for (int i = 0; i < MSYN_ARM_MUSCLES; i++)
+        muscle_dof[i] = msyn_arm_muscle_dof[i];
+    msyn_calibrate_result res;
+    char err[256];
+    assert_int_equal(msyn_calibrate(&a.sim, a.model, a.st, a.C, muscle_dof, &o, &res, err,
+                                    sizeof err), 0);
+    assert_true(fabs(res.load_mass - 2.0) < 0.02); // the fibre lengths are free too
+    assert_true(res.cost_final < 0.05 * res.cost_initial);
+    // bounds the wrong way round are refused, naming the field
+    o.load_mass_range[0] = 3.0, o.load_mass_range[1] = 1.0;
+    assert_int_equal(msyn_calibrate(&a.sim, a.model, a.st, a.C, muscle_dof, &o, &res, err,
+                                    sizeof err), MSYN_EINVAL);
+    assert_non_null(strstr(err, "load_mass_range"));
+    arm_free(&a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -344,6 +381,7 @@ int main(void)
         cmocka_unit_test(throw_sim_repeats_with_the_load),
         cmocka_unit_test(required_torques_carry_the_weight),
         cmocka_unit_test(rollout_team_replicas_carry_the_load),
+        cmocka_unit_test(calibration_finds_the_mass),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
