@@ -4,6 +4,7 @@
 #include "throw_sim.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,17 +17,33 @@ void msyn_flexion_free(msyn_flexion *f)
 int msyn_flexion_read(const char *path, double from, double to, double dt_sim, msyn_flexion *f,
                       char *err, size_t n)
 {
+    static const char *const dofs[3] = {"shoulder_flexion", "elbow_flexion", "wrist_flexion"};
+    return msyn_flexion_read_dofs(path, dofs, 3, 3, from, to, dt_sim, f, NULL, err, n);
+}
+
+int msyn_flexion_read_dofs(const char *path, const char *const *dofs, int n_dofs, int n_required,
+                           double from, double to, double dt_sim, msyn_flexion *f, int *present,
+                           char *err, size_t n)
+{
     memset(f, 0, sizeof *f);
     msyn_table t;
     int rc = msyn_table_read(path, 0, &t, err, n);
     if (!rc)
         rc = msyn_table_check_time(&t, path, 2, err, n);
-    static const char *const cols[3] = {"shoulder_flexion_deg", "elbow_flexion_deg",
-                                        "wrist_flexion_deg"};
-    int c[3];
-    for (int j = 0; !rc && j < 3; j++)
-        if ((c[j] = msyn_table_column(&t, cols[j])) < 0)
-            rc = msyn_fail(err, n, MSYN_EPARSE, "%s:1: no column '%s'", path, cols[j]);
+    int c[MSYN_FLEXION_MAX_DOFS];
+    if (n_dofs < 1 || n_dofs > MSYN_FLEXION_MAX_DOFS || n_required > n_dofs)
+        rc = rc ? rc : msyn_fail(err, n, MSYN_EINVAL, "%s: %d DOF asked (1..%d)", path, n_dofs,
+                                 MSYN_FLEXION_MAX_DOFS);
+    for (int j = 0; !rc && j < n_dofs; j++) {
+        char col[96];
+        snprintf(col, sizeof col, "%s_deg", dofs[j]);
+        c[j] = msyn_table_column(&t, col);
+        if (present)
+            present[j] = c[j] >= 0;
+        if (c[j] < 0 && j < n_required)
+            rc = msyn_fail(err, n, MSYN_EPARSE, "%s:1: no column '%s' (the driven DOF %s)", path,
+                           col, dofs[j]);
+    }
     size_t w = rc ? 0 : (size_t)t.n_cols;
     double dt = rc ? 0.0 : t.data[w] - t.data[0];
     for (int r = 1; !rc && r < t.n_rows; r++) {
@@ -58,15 +75,17 @@ int msyn_flexion_read(const char *path, double from, double to, double dt_sim, m
         f->steps = steps;
         f->t_offset = t.data[(size_t)r0 * w];
         f->t = malloc(sizeof(double) * (size_t)f->n);
-        f->q = malloc(sizeof(double) * 3 * (size_t)f->n);
+        f->n_dofs = n_dofs;
+        f->q = malloc(sizeof(double) * (size_t)n_dofs * (size_t)f->n);
         if (!f->t || !f->q)
             rc = msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
     }
     for (int r = r0; !rc && r < r1; r++) {
         const double *row = t.data + (size_t)r * w;
         f->t[r - r0] = (r - r0) * dt;
-        for (int j = 0; j < 3; j++)
-            f->q[3 * (r - r0) + j] = row[c[j]] * M_PI / 180.0;
+        for (int j = 0; j < n_dofs; j++)
+            f->q[(size_t)n_dofs * (size_t)(r - r0) + (size_t)j] =
+                c[j] >= 0 ? row[c[j]] * M_PI / 180.0 : NAN;
     }
     msyn_table_free(&t);
     if (rc)

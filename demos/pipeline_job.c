@@ -4,10 +4,12 @@
 #include "c_init.h"
 #include "cli.h"
 #include "csv_table.h"
+#include "driven_dofs.h"
 #include "json_file.h"
 #include "kinematics_input.h"
 #include "skeleton_bodies.h"
 #include "plot.h"
+#include "resample.h"
 #include "flexion_csv.h"
 #include "skeleton_table.h"
 #include "synergy_set.h"
@@ -20,8 +22,6 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
-
-enum { MUSCLES = MSYN_ARM_MUSCLES };
 
 msyn_job msyn_default_job(const char *cmd)
 {
@@ -59,9 +59,14 @@ typedef struct inputs {
     double period, dt;           // control interval (the target's period) and simulation step (s)
     int steps;                   // simulation steps per control interval
     msyn_skeleton *sk;
-    int flex[3];
+    msyn_driven_dofs dofs;       // the muscle-driven DOF: those the muscles cross
+    int nd;                      // dofs.n; in->q is n_target x nd
+    int n_follow;                // flexions no muscle drives that follow the target's column
+    int follow_dof[3];           // their skeleton DOF
+    double *q_follow;            // n_target x n_follow (rad)
+    int dof_horizon[MSYN_THROW_MAX_DOFS]; // the options' flexion horizons, per driven DOF
     msyn_kinematics kin;         // the other DOF at the simulation rate
-    msyn_c_init ci;              // W (MUSCLES x N), every row (W_all) and C_init (n_target x N)
+    msyn_c_init ci;              // W (n_muscles x N), every row (W_all) and C_init (n_target x N)
     msyn_synergy_set given;      // the given synergies (W/C path)
     char **w_names;              // W_all's row names for the figure
     char (*name_buf)[64];        // the EMG channels' names (EMG path)
@@ -71,7 +76,7 @@ typedef struct inputs {
 
 static void free_inputs(inputs *in)
 {
-    free(in->t), free(in->q);
+    free(in->t), free(in->q), free(in->q_follow);
     msyn_kinematics_free(&in->kin);
     msyn_c_init_free(&in->ci);
     free(in->w_names), free(in->name_buf);
@@ -93,16 +98,43 @@ static int bad(const msyn_job *job, const char *msg)
     return MSYN_EXIT_BAD_INPUT;
 }
 
-// Target: the design's trajectory CSV, uniformly sampled, cut to [from, to].
+// Target: the design's trajectory CSV, uniformly sampled, cut to [from, to]: a
+// column <dof>_deg per driven DOF, and the flexions no muscle drives if it has them.
 static int load_target(const msyn_job *job, inputs *in)
 {
+    static const char *const flexions[3] = {"shoulder_flexion", "elbow_flexion", "wrist_flexion"};
     char err[512];
+    const char *cols[MSYN_FLEXION_MAX_DOFS];
+    int nc = in->nd, present[MSYN_FLEXION_MAX_DOFS];
+    memcpy(cols, in->dofs.name, sizeof(char *) * (size_t)nc);
+    for (int j = 0; j < 3; j++)
+        if (msyn_driven_dofs_index(&in->dofs, flexions[j]) < 0)
+            cols[nc++] = flexions[j];
     msyn_flexion f;
-    if (msyn_flexion_read(job->target, job->from, job->to, job->dt, &f, err, sizeof err))
+    if (msyn_flexion_read_dofs(job->target, cols, nc, in->nd, job->from, job->to, job->dt, &f,
+                               present, err, sizeof err))
         return bad(job, err);
     in->n_target = f.n;
-    in->t = f.t; // the job owns them from here
-    in->q = f.q;
+    in->t = f.t; // the job owns it from here
+    in->q = malloc(sizeof(double) * (size_t)f.n * (size_t)in->nd);
+    in->q_follow = malloc(sizeof(double) * (size_t)f.n * 3);
+    if (!in->q || !in->q_follow) {
+        free(f.q);
+        return bad(job, "out of memory");
+    }
+    for (int j = in->nd; j < nc; j++)
+        if (present[j]) {
+            char name[48];
+            snprintf(name, sizeof name, "r_%s", cols[j]);
+            in->follow_dof[in->n_follow] = msyn_skeleton_find_dof(in->sk, name);
+            for (int k = 0; k < f.n; k++)
+                in->q_follow[3 * k + in->n_follow] = f.q[(size_t)nc * (size_t)k + (size_t)j];
+            in->n_follow++;
+        }
+    for (int k = 0; k < f.n; k++)
+        memcpy(in->q + (size_t)in->nd * (size_t)k, f.q + (size_t)nc * (size_t)k,
+               sizeof(double) * (size_t)in->nd);
+    free(f.q);
     in->t_offset = f.t_offset;
     in->period = f.period;
     in->dt = f.dt;
@@ -110,58 +142,79 @@ static int load_target(const msyn_job *job, inputs *in)
     return 0;
 }
 
-static const char *const model_names[MUSCLES] = {"m1", "m2", "m3", "m4", "m5", "m6"};
-
-static int model_index(const char *name)
+// The parameter set's muscle names ("parameters" when they are the defaults).
+static const char *params_what(const msyn_job *job)
 {
-    for (int i = 0; i < MUSCLES; i++)
-        if (!strcmp(name, model_names[i]))
-            return i;
-    return -1;
+    return job->params ? job->params : "the default parameters";
 }
 
-// "DeltA=m1,..." or the defaults: model muscle names as EMG columns, else the twin's channels.
-static int channel_map(const msyn_job *job, const msyn_table *t, const char *path, int *col)
+// Whether the muscles are the six defaults' m1..m6.
+static int default_names(const msyn_param_set *ps)
+{
+    static const char *const m[6] = {"m1", "m2", "m3", "m4", "m5", "m6"};
+    int same = ps->n_muscles == 6;
+    for (int i = 0; same && i < 6; i++)
+        same = !strcmp(ps->names[i], m[i]);
+    return same;
+}
+
+// "--channels: 'TOK': P.json has no muscle 'NAME' (its muscles: a, b, ...)"
+static int unknown_muscle(const msyn_job *job, const msyn_param_set *ps, const char *tok,
+                          const char *name)
+{
+    char err[1024];
+    int len = snprintf(err, sizeof err, "--channels: '%s': the model has no muscle '%s' (%s has "
+                       "muscles:", tok, name, params_what(job));
+    for (int i = 0; i < ps->n_muscles && len > 0 && (size_t)len < sizeof err; i++)
+        len += snprintf(err + len, sizeof err - (size_t)len, "%s %s", i ? "," : "", ps->names[i]);
+    if (len > 0 && (size_t)len < sizeof err - 1)
+        snprintf(err + len, sizeof err - (size_t)len, ")");
+    return bad(job, err);
+}
+
+// "DeltA=m1,..." or the defaults: muscle names as EMG columns, else (m1..m6) the twin's channels.
+static int channel_map(const msyn_job *job, const msyn_param_set *ps, const msyn_table *t,
+                       const char *path, int *col)
 {
     char err[512];
-    const char *src[MUSCLES];
-    char buf[512], *save = NULL;
+    const char *src[MSYN_PARAMS_MAX_MUSCLES];
+    char buf[4096], *save = NULL;
+    int nm = ps->n_muscles;
     if (job->channels) {
         snprintf(buf, sizeof buf, "%s", job->channels);
-        int k = 0;
-        for (int i = 0; i < MUSCLES; i++)
+        for (int i = 0; i < nm; i++)
             src[i] = NULL;
-        for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save), k++) {
+        for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
             char *eq = strchr(tok, '=');
-            int m = eq ? model_index(eq + 1) : -1;
             if (!eq) {
-                snprintf(err, sizeof err, "--channels: '%s' is not CHANNEL=m1..m6", tok);
+                snprintf(err, sizeof err, "--channels: '%s' is not CHANNEL=MUSCLE", tok);
                 return bad(job, err);
             }
-            if (m < 0) {
-                snprintf(err, sizeof err, "--channels: '%s': the model has no muscle '%s' (its "
-                         "muscles: m1, m2, m3, m4, m5, m6)", tok, eq + 1);
-                return bad(job, err);
-            }
+            int m = -1;
+            for (int i = 0; i < nm && m < 0; i++)
+                m = strcmp(eq + 1, ps->names[i]) ? -1 : i;
+            if (m < 0)
+                return unknown_muscle(job, ps, tok, eq + 1);
             *eq = '\0';
             src[m] = tok;
         }
-        for (int i = 0; i < MUSCLES; i++)
+        for (int i = 0; i < nm; i++)
             if (!src[i]) {
-                snprintf(err, sizeof err, "--channels: no channel feeds muscle m%d", i + 1);
+                snprintf(err, sizeof err, "--channels: no channel feeds muscle %s", ps->names[i]);
                 return bad(job, err);
             }
     } else {
         int direct = 1;
-        for (int i = 0; i < MUSCLES; i++)
-            direct &= msyn_table_column(t, model_names[i]) > 0;
-        for (int i = 0; i < MUSCLES; i++)
-            src[i] = direct ? model_names[i] : msyn_twin_model_channels[i];
+        for (int i = 0; i < nm; i++)
+            direct &= msyn_table_column(t, ps->names[i]) > 0;
+        int twin = !direct && default_names(ps);
+        for (int i = 0; i < nm; i++)
+            src[i] = twin ? msyn_twin_model_channels[i] : ps->names[i];
     }
-    for (int i = 0; i < MUSCLES; i++)
+    for (int i = 0; i < nm; i++)
         if ((col[i] = msyn_table_column(t, src[i])) < 1) {
-            snprintf(err, sizeof err, "%s:1: no channel '%s' for muscle m%d (give --channels)", path,
-                     src[i], i + 1);
+            snprintf(err, sizeof err, "%s:1: no channel '%s' for muscle %s (give --channels)", path,
+                     src[i], ps->names[i]);
             return bad(job, err);
         }
     return 0;
@@ -203,7 +256,8 @@ static int load_emg(const msyn_job *job, inputs *in)
         msyn_table_free(&t);
         return bad(job, err);
     }
-    int col[MUSCLES], rc = channel_map(job, &t, job->emg, col);
+    int nm = in->params.n_muscles, col[MSYN_PARAMS_MAX_MUSCLES];
+    int rc = channel_map(job, &in->params, &t, job->emg, col);
     double fs = 1.0 / (t.data[t.n_cols] - t.data[0]);
     if (!rc && fs < 999.0) {
         snprintf(err, sizeof err, "%s:3:1 (time_s): sampled at %g Hz; raw EMG needs >= 1 kHz", job->emg, fs);
@@ -212,13 +266,13 @@ static int load_emg(const msyn_job *job, inputs *in)
     double *raw = rc ? NULL : emg_channels(&t);
     if (!rc && (!raw || keep_names(in, &t)))
         rc = bad(job, "out of memory");
-    for (int i = 0; !rc && i < MUSCLES; i++)
+    for (int i = 0; !rc && i < nm; i++)
         col[i] -= 1; // table columns to channels: the time column is not one
     msyn_c_init_options o = msyn_default_c_init_options();
     o.extract.n_synergies = job->n_synergies;
     struct timespec ts0, ts1;
     clock_gettime(CLOCK_MONOTONIC, &ts0);
-    if (!rc && msyn_c_init_from_emg(raw, t.n_cols - 1, t.n_rows, fs, col, MUSCLES, in->n_target, &o,
+    if (!rc && msyn_c_init_from_emg(raw, t.n_cols - 1, t.n_rows, fs, col, nm, in->n_target, &o,
                                     &in->ci, err, sizeof err)) {
         snprintf(msg, sizeof msg, "%s: %s", job->emg, err);
         rc = bad(job, msg);
@@ -241,13 +295,17 @@ static int load_synergies(const msyn_job *job, inputs *in)
         snprintf(err, sizeof err, "%s: at least two coefficient samples needed", job->coeffs);
         return bad(job, err);
     }
-    int idx[MUSCLES];
-    if (msyn_name_map((const char *const *)s->muscles, s->n_muscles, model_names, MUSCLES, idx, err,
+    int nm = in->params.n_muscles, idx[MSYN_PARAMS_MAX_MUSCLES];
+    const char *names[MSYN_PARAMS_MAX_MUSCLES];
+    for (int i = 0; i < nm; i++)
+        names[i] = in->params.names[i];
+    if (msyn_name_map((const char *const *)s->muscles, s->n_muscles, names, nm, idx, err,
                       sizeof err)) {
-        snprintf(msg, sizeof msg, "%s: rows must name the model muscles m1..m6: %s", job->synergies, err);
+        snprintf(msg, sizeof msg, "%s: rows must name the model's muscles (those of %s): %s",
+                 job->synergies, params_what(job), err);
         return bad(job, msg);
     }
-    if (msyn_c_init_from_set(s, idx, MUSCLES, in->n_target, &in->ci, err, sizeof err)) {
+    if (msyn_c_init_from_set(s, idx, nm, in->n_target, &in->ci, err, sizeof err)) {
         snprintf(msg, sizeof msg, "%s: %s", job->coeffs, err);
         return bad(job, msg);
     }
@@ -262,10 +320,10 @@ static int load_synergies(const msyn_job *job, inputs *in)
 // --- progress, on a terminal only ------------------------------------------
 static void calib_progress(void *ctx, int dof, int evals, double best)
 {
-    (void)ctx;
+    const msyn_driven_dofs *d = ctx;
     if (evals % 10 == 0)
         fprintf(stderr, "\r  calibrating %-8s evaluation %5d  error %.5g rad^2   ",
-                dof < 0 ? "jointly" : msyn_arm_dof_short[dof], evals, best);
+                dof < 0 ? "jointly" : d->key[dof], evals, best);
 }
 
 static void adapt_progress(void *ctx, int k, int n, double cost)
@@ -276,11 +334,11 @@ static void adapt_progress(void *ctx, int k, int n, double cost)
 }
 
 // --- outputs ----------------------------------------------------------------
-static json_object *dof_object(const double *v)
+static json_object *dof_object(const inputs *in, const double *v)
 {
     json_object *o = json_object_new_object();
-    for (int j = 0; j < 3; j++)
-        json_object_object_add(o, msyn_arm_dof_short[j],
+    for (int j = 0; j < in->nd; j++)
+        json_object_object_add(o, in->dofs.key[j],
                                isfinite(v[j]) ? json_object_new_double(v[j]) : NULL); // null: diverged
     return o;
 }
@@ -329,30 +387,34 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
     for (int k = 0; k < n; k++)
         x[k] = in->t[k] + in->t_offset;
     // figs. 9, 10, 12: recorded vs simulated angles, one figure per stage
+    int nd = in->nd;
     for (int s = 0; s < res->n_stages && !rc; s++) {
-        msyn_series ser[6];
-        msyn_panel p[3];
-        char title[3][96];
-        double *buf = malloc(sizeof(double) * (size_t)n * 6);
-        for (int j = 0; j < 3; j++) {
+        msyn_series ser[2 * MSYN_THROW_MAX_DOFS];
+        msyn_panel p[MSYN_THROW_MAX_DOFS];
+        char title[MSYN_THROW_MAX_DOFS][96], dof[MSYN_THROW_MAX_DOFS][40];
+        double *buf = malloc(sizeof(double) * (size_t)n * 2 * (size_t)nd);
+        for (int j = 0; j < nd; j++) {
             double *a = buf + 2 * j * n, *b = a + n;
+            snprintf(dof[j], sizeof dof[j], "%s", in->dofs.name[j]); // "shoulder flexion"
+            for (char *u = strchr(dof[j], '_'); u; u = strchr(u, '_'))
+                *u = ' ';
             for (int k = 0; k < n; k++)
-                a[k] = in->q[3 * k + j] * 180 / M_PI, b[k] = res->stage[s].q[3 * k + j] * 180 / M_PI;
+                a[k] = in->q[nd * k + j] * 180 / M_PI, b[k] = res->stage[s].q[nd * k + j] * 180 / M_PI;
             ser[2 * j] = (msyn_series){"recorded", x, a, n, 0, 7};
             ser[2 * j + 1] = (msyn_series){"simulated", x, b, n, 1, j};
             if (isfinite(res->stage[s].rmse_deg[j]))
-                snprintf(title[j], sizeof title[j], "%s flexion, %s: r2 = %.3f, RMSE %.2f deg",
-                         msyn_arm_dof_short[j], res->stage[s].name, res->stage[s].r2[j],
+                snprintf(title[j], sizeof title[j], "%s, %s: r2 = %.3f, RMSE %.2f deg",
+                         dof[j], res->stage[s].name, res->stage[s].r2[j],
                          res->stage[s].rmse_deg[j]);
             else
-                snprintf(title[j], sizeof title[j], "%s flexion, %s: the replay diverged",
-                         msyn_arm_dof_short[j], res->stage[s].name);
+                snprintf(title[j], sizeof title[j], "%s, %s: the replay diverged", dof[j],
+                         res->stage[s].name);
             p[j] = (msyn_panel){title[j], "time (s)", "angle (deg)", ser + 2 * j, 2};
         }
         char name[64];
         snprintf(name, sizeof name, "angles_%s.png", res->stage[s].name);
-        rc = msyn_plot_lines(msyn_cli_path(path, sizeof path, job->out, name), 900, 900, p, 3, 1, err,
-                             sizeof err);
+        rc = msyn_plot_lines(msyn_cli_path(path, sizeof path, job->out, name), 900, 300 * nd, p, nd,
+                             1, err, sizeof err);
         free(buf);
     }
     // fig. 11: C(t) before and after adaptation
@@ -402,34 +464,44 @@ static int figures(const msyn_job *job, const inputs *in, const msyn_pipeline_re
 }
 
 // bodies.json/.csv (and --glb): the skeleton posed by the kinematics with the adapted
-// flexion angles, the recorded ones on a translucent copy beside it; curves: the
-// flexion angles (deg) and per arm DOF the largest muscle drive W c of its muscles.
+// driven angles, the recorded ones on a translucent copy beside it; curves: the
+// driven angles (deg) and per arm segment (upper arm, forearm, hand) the largest
+// muscle drive W c of the muscles crossing its DOF.
 static int write_bodies(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
 {
-    static const char *const curves[9] = {"shoulder_deg", "elbow_deg", "wrist_deg",
-                                          "shoulder_recorded_deg", "elbow_recorded_deg",
-                                          "wrist_recorded_deg", "drive_shoulder", "drive_elbow",
-                                          "drive_wrist"};
-    static const int act[3] = {6, 7, 8};
-    char err[512];
+    static const char *const drives[3] = {"drive_shoulder", "drive_elbow", "drive_wrist"};
+    char names[2 * MSYN_THROW_MAX_DOFS][48], err[512];
+    const char *curves[2 * MSYN_THROW_MAX_DOFS + 3];
+    int nd = in->nd, nc = 2 * nd + 3, act[3] = {2 * nd, 2 * nd + 1, 2 * nd + 2};
+    for (int j = 0; j < nd; j++) {
+        snprintf(names[j], sizeof names[j], "%s_deg", in->dofs.key[j]);
+        snprintf(names[nd + j], sizeof names[j], "%s_recorded_deg", in->dofs.key[j]);
+        curves[j] = names[j], curves[nd + j] = names[nd + j];
+    }
+    for (int g = 0; g < 3; g++)
+        curves[2 * nd + g] = drives[g];
     const double *q_sim = res->stage[res->n_stages - 1].q;
     int N = in->ci.n_synergies;
     run_bodies rb;
-    int rc = skeleton_bodies_init(&rb, in->sk, 1, NULL, 0, curves, 9, act);
+    int rc = skeleton_bodies_init(&rb, in->sk, 1, NULL, 0, curves, nc, act);
+    rb.n_flexion = nd; // the first nd curves are the driven angles
     for (int k = 0; !rc && k < in->n_target; k++) {
-        double cv[9] = {0};
-        for (int j = 0; j < 3; j++)
-            cv[j] = q_sim[3 * k + j] * 180 / M_PI, cv[3 + j] = in->q[3 * k + j] * 180 / M_PI;
-        for (int m = 0; m < MUSCLES; m++) {
+        double cv[2 * MSYN_THROW_MAX_DOFS + 3] = {0};
+        for (int j = 0; j < nd; j++)
+            cv[j] = q_sim[nd * k + j] * 180 / M_PI, cv[nd + j] = in->q[nd * k + j] * 180 / M_PI;
+        for (int m = 0; m < in->params.n_muscles; m++) {
             double a = 0;
             for (int j = 0; j < N; j++)
                 a += in->ci.W[m * N + j] * res->C_adapted[(size_t)k * (size_t)N + (size_t)j];
-            int d = msyn_arm_muscle_dof[m];
-            cv[6 + d] = a > cv[6 + d] ? (a < 1 ? a : 1) : cv[6 + d];
+            for (int j = 0; j < nd; j++) {
+                double *d = cv + 2 * nd + in->dofs.segment[j];
+                if (msyn_muscle_crosses(&in->params, m, in->dofs.name[j]))
+                    *d = a > *d ? (a < 1 ? a : 1) : *d;
+            }
         }
-        rc = skeleton_bodies_add_posed(&rb, in->sk, in->kin.n ? &in->kin.q : NULL, in->t[k], in->flex,
-                                       q_sim + 3 * k, in->q + 3 * k, in->t[k] + in->t_offset, NULL,
-                                       NULL, cv);
+        rc = skeleton_bodies_add_posed(&rb, in->sk, in->kin.n ? &in->kin.q : NULL, in->t[k],
+                                       in->dofs.dof, nd, q_sim + nd * k, in->q + nd * k,
+                                       in->t[k] + in->t_offset, NULL, NULL, cv);
     }
     if (rc)
         snprintf(err, sizeof err, "bodies: out of memory");
@@ -450,16 +522,16 @@ static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipel
     char path[4200], err[512];
     int n = in->n_target, N = in->ci.n_synergies, rc = 0;
     // trajectories: target and each stage's simulation (deg)
-    int cols = 1 + 3 + 3 * res->n_stages;
-    char names[16][64];
-    const char *cn[16];
+    int nd = in->nd, cols = 1 + nd + nd * res->n_stages;
+    char names[1 + MSYN_THROW_MAX_DOFS * (1 + MSYN_PIPELINE_STAGES)][64];
+    const char *cn[1 + MSYN_THROW_MAX_DOFS * (1 + MSYN_PIPELINE_STAGES)];
     cn[0] = "time_s";
-    for (int j = 0; j < 3; j++)
-        snprintf(names[1 + j], 64, "%s_recorded_deg", msyn_arm_dof_names[j]), cn[1 + j] = names[1 + j];
+    for (int j = 0; j < nd; j++)
+        snprintf(names[1 + j], 64, "%s_recorded_deg", in->dofs.name[j]), cn[1 + j] = names[1 + j];
     for (int s = 0; s < res->n_stages; s++)
-        for (int j = 0; j < 3; j++) {
-            int c = 4 + 3 * s + j;
-            snprintf(names[c], 64, "%s_%s_deg", msyn_arm_dof_names[j], res->stage[s].name);
+        for (int j = 0; j < nd; j++) {
+            int c = 1 + nd + nd * s + j;
+            snprintf(names[c], 64, "%s_%s_deg", in->dofs.name[j], res->stage[s].name);
             cn[c] = names[c];
         }
     msyn_table t;
@@ -467,17 +539,17 @@ static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipel
     for (int k = 0; !rc && k < n; k++) {
         double *row = t.data + (size_t)k * (size_t)cols;
         row[0] = in->t[k] + in->t_offset;
-        for (int j = 0; j < 3; j++)
-            row[1 + j] = in->q[3 * k + j] * 180 / M_PI;
+        for (int j = 0; j < nd; j++)
+            row[1 + j] = in->q[nd * k + j] * 180 / M_PI;
         for (int s = 0; s < res->n_stages; s++)
-            for (int j = 0; j < 3; j++)
-                row[4 + 3 * s + j] = res->stage[s].q[3 * k + j] * 180 / M_PI;
+            for (int j = 0; j < nd; j++)
+                row[1 + nd + nd * s + j] = res->stage[s].q[nd * k + j] * 180 / M_PI;
     }
     if (!rc)
         rc = msyn_table_write(msyn_cli_path(path, sizeof path, job->out, "trajectories.csv"), &t, 9,
                               err, sizeof err);
     msyn_table_free(&t);
-    // C_init.csv, C_adapted.csv, W.csv (the model's six rows), calibrated parameters
+    // C_init.csv, C_adapted.csv, W.csv (a row per model muscle), calibrated parameters
     char cnames[33][16];
     const char *ccn[33];
     ccn[0] = "time_s";
@@ -502,9 +574,13 @@ static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipel
         char wnames[32][16];
         for (int j = 0; j < N && j < 32; j++)
             snprintf(wnames[j], 16, "w%d", j + 1), wn[j] = wnames[j];
-        rc = msyn_table_init(&t, MUSCLES, N, wn, "muscle", model_names);
+        int nm = in->params.n_muscles;
+        const char *mn[MSYN_PARAMS_MAX_MUSCLES];
+        for (int i = 0; i < nm; i++)
+            mn[i] = in->params.names[i];
+        rc = msyn_table_init(&t, nm, N, wn, "muscle", mn);
         if (!rc) {
-            memcpy(t.data, in->ci.W, sizeof(double) * MUSCLES * (size_t)N);
+            memcpy(t.data, in->ci.W, sizeof(double) * (size_t)nm * (size_t)N);
             rc = msyn_table_write(msyn_cli_path(path, sizeof path, job->out, "W.csv"), &t, 9, err,
                                   sizeof err);
         }
@@ -524,8 +600,8 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     for (int s = 0; s < res->n_stages; s++) {
         json_object *o = json_object_new_object();
         json_object_object_add(o, "name", json_object_new_string(res->stage[s].name));
-        json_object_object_add(o, "r2", dof_object(res->stage[s].r2));
-        json_object_object_add(o, "rmse_deg", dof_object(res->stage[s].rmse_deg));
+        json_object_object_add(o, "r2", dof_object(in, res->stage[s].r2));
+        json_object_object_add(o, "rmse_deg", dof_object(in, res->stage[s].rmse_deg));
         json_object_object_add(o, "seconds", json_object_new_double(res->stage[s].seconds));
         json_object_array_add(stages, o);
     }
@@ -549,7 +625,7 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     json_object_object_add(c, "cost_initial_rad2", json_object_new_double(res->calib.cost_initial));
     json_object_object_add(c, "cost_final_rad2", json_object_new_double(res->calib.cost_final));
     json_object *cw = json_object_new_array(), *aw = json_object_new_array();
-    for (int j = 0; j < 3; j++) {
+    for (int j = 0; j < in->nd; j++) {
         json_object_array_add(cw, json_object_new_double(res->calibrate_dof_weight[j]));
         json_object_array_add(aw, json_object_new_double(res->dof_weight[j]));
     }
@@ -563,9 +639,9 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
         ao->solver == MSYN_SOLVER_LEVENBERG_MARQUARDT ? "Levenberg-Marquardt" : "NLopt LN_BOBYQA"));
     json_object *hz = json_object_new_array();
     int h = ao->horizon > 1 ? ao->horizon : 1;
-    for (int j = 0; j < 3; j++) // intervals each DOF's error counts over
-        json_object_array_add(hz, json_object_new_int(ao->dof_horizon[j] > 0 && ao->dof_horizon[j] < h
-                                                          ? ao->dof_horizon[j] : h));
+    for (int j = 0; j < in->nd; j++) // intervals each DOF's error counts over
+        json_object_array_add(hz, json_object_new_int(in->dof_horizon[j] > 0 && in->dof_horizon[j] < h
+                                                          ? in->dof_horizon[j] : h));
     json_object_object_add(a, "horizon_intervals", hz);
     json_object_object_add(a, "horizon_follows_c_init", json_object_new_boolean(ao->follow_init));
     json_object_object_add(a, "dof_weights", aw);
@@ -609,17 +685,31 @@ static void print_table(const inputs *in, const msyn_pipeline_result *res, const
         printf("simulation step %.6g ms: %d per %.6g ms control interval (the largest step <= "
                "--dt %g ms that divides it)\n", 1e3 * in->dt, in->steps, 1e3 * in->period,
                1e3 * job->dt);
-    printf("%-11s %9s %9s %9s   %9s %9s %9s %9s\n", "stage", "r2 sh", "r2 el", "r2 wr", "RMSE sh",
-           "RMSE el", "RMSE wr", "seconds");
+    int nd = in->nd;
+    char head[16];
+    printf("%-11s", "stage");
+    for (int j = 0; j < nd; j++)
+        snprintf(head, sizeof head, "r2 %s", in->dofs.label[j]), printf(" %9s", head);
+    printf("  ");
+    for (int j = 0; j < nd; j++)
+        snprintf(head, sizeof head, "RMSE %s", in->dofs.label[j]), printf(" %9s", head);
+    printf(" %9s\n", "seconds");
     for (int s = 0; s < res->n_stages; s++) {
         const msyn_stage *st = &res->stage[s];
-        if (!isfinite(st->r2[0]) && !isfinite(st->rmse_deg[0])) // the replay diverged
-            printf("%-11s %9s %9s %9s   %9s %9s %9s %9.2f\n", st->name, "diverged", "", "", "", "",
-                   "", st->seconds);
-        else
-            printf("%-11s %9.4f %9.4f %9.4f   %8.2f° %8.2f° %8.2f° %9.2f\n", st->name, st->r2[0],
-                   st->r2[1], st->r2[2], st->rmse_deg[0], st->rmse_deg[1], st->rmse_deg[2],
-                   st->seconds);
+        printf("%-11s", st->name);
+        if (!isfinite(st->r2[0]) && !isfinite(st->rmse_deg[0])) { // the replay diverged
+            printf(" %9s", "diverged");
+            for (int j = 1; j < 2 * nd; j++)
+                printf(" %9s", "");
+            printf("   %9.2f\n", st->seconds);
+            continue;
+        }
+        for (int j = 0; j < nd; j++)
+            printf(" %9.4f", st->r2[j]);
+        printf("  ");
+        for (int j = 0; j < nd; j++)
+            printf(" %8.2f°", st->rmse_deg[j]);
+        printf(" %9.2f\n", st->seconds);
     }
     if (res->n_stages == 3)
         printf("C(t) correlation adapted vs extracted: %.3f; calibration + adaptation passes "
@@ -627,56 +717,83 @@ static void print_table(const inputs *in, const msyn_pipeline_result *res, const
                job->options.passes, res->total_seconds);
 }
 
-// The initial muscle parameters (the file's or the defaults), m1..m6; 0 or an exit status.
+// The initial muscle parameters (the file's or the six defaults) on the skeleton,
+// and the DOF they drive; 0 or an exit status.
 static int load_params(const msyn_job *job, inputs *in)
 {
-    char err[512];
+    char err[600];
     if (job->params) {
         if (msyn_param_set_read(job->params, &in->params, err, sizeof err))
             return bad(job, err);
     } else {
         msyn_arm_param_defaults(&in->params);
     }
-    for (int i = 0; i < in->params.n_muscles; i++)
-        if (i >= MUSCLES || strcmp(in->params.names[i], model_names[i]) != 0) {
-            snprintf(err, sizeof err, "%s: the pipeline's arm has muscles m1..m6, in that order",
-                     job->params ? job->params : "parameters");
-            return bad(job, err);
-        }
-    if (in->params.n_muscles != MUSCLES)
-        return bad(job, "the pipeline's arm needs six muscles m1..m6");
+    in->sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
+    if (!in->sk) {
+        say(job, err);
+        return MSYN_EXIT_INTERNAL;
+    }
+    in->sk->lazy_kinematic = !in->sk->geom; // nothing drawn or collided: pose what the arm feels
+    // unknown DOF, sign-changing moment arms: before any work
+    if (msyn_driven_dofs_find(&in->params, in->sk, params_what(job), &in->dofs, err, sizeof err))
+        return bad(job, err);
+    in->nd = in->dofs.n;
+    static const char *const flexions[3] = {"shoulder_flexion", "elbow_flexion", "wrist_flexion"};
+    for (int j = 0; j < in->nd; j++) // the options' horizons are the three flexions'
+        for (int f = 0; f < 3; f++)
+            if (!strcmp(in->dofs.name[j], flexions[f]))
+                in->dof_horizon[j] = job->options.adapt.dof_horizon[f];
     return 0;
+}
+
+// The flexions no muscle drives follow the target's columns for them (into the
+// kinematics, made of zeros for every other DOF when none was given).
+static int follow_target(const msyn_job *job, inputs *in)
+{
+    msyn_kinematics *k = &in->kin;
+    int nd = in->sk->n_dof, n = in->n_target, rc = 0;
+    if (!in->n_follow)
+        return 0;
+    if (!k->n) {
+        k->n = (int)lround(in->t[n - 1] / in->dt) + 1;
+        k->t = malloc(sizeof(double) * (size_t)k->n);
+        k->vq = calloc((size_t)k->n * (size_t)nd, sizeof(double));
+        k->vqd = calloc((size_t)k->n * (size_t)nd, sizeof(double));
+        for (int s = 0; k->t && s < k->n; s++)
+            k->t[s] = s * in->dt;
+        k->q = (msyn_signal){.n_samples = k->n, .n_channels = nd, .time = k->t, .value = k->vq};
+        k->qd = (msyn_signal){.n_samples = k->n, .n_channels = nd, .time = k->t, .value = k->vqd};
+    }
+    double *col = malloc(sizeof(double) * (size_t)n), *y = malloc(sizeof(double) * (size_t)k->n);
+    double *dy = malloc(sizeof(double) * (size_t)k->n);
+    rc = !col || !y || !dy || !k->t || !k->vq || !k->vqd;
+    for (int f = 0; !rc && f < in->n_follow; f++) {
+        int d = in->follow_dof[f];
+        for (int i = 0; i < n; i++)
+            col[i] = in->q_follow[3 * i + f];
+        rc = msyn_resample_cubic(in->t, col, n, k->t, k->n, y, dy);
+        for (int s = 0; !rc && s < k->n; s++) {
+            k->vq[(size_t)s * (size_t)nd + (size_t)d] = y[s];
+            k->vqd[(size_t)s * (size_t)nd + (size_t)d] = dy[s];
+        }
+    }
+    free(col), free(y), free(dy);
+    if (rc)
+        say(job, "out of memory");
+    return rc ? MSYN_EXIT_INTERNAL : 0;
 }
 
 // Everything the pipeline is given, into in; 0 or an exit status.
 static int load_inputs(const msyn_job *job, inputs *in)
 {
-    char err[512];
-    int status = load_target(job, in);
+    int status = load_params(job, in);
     if (!status)
-        status = load_params(job, in);
-    if (!status) {
-        in->sk = msyn_skeleton_create_default(1.86, 72.0, 0, err, sizeof err);
-        if (in->sk) // nothing is drawn or collided while replaying: pose only what the arm feels
-            in->sk->lazy_kinematic = !in->sk->geom;
-        if (!in->sk)
-            status = MSYN_EXIT_INTERNAL, say(job, err);
-        for (int j = 0; !status && j < 3; j++)
-            in->flex[j] = msyn_skeleton_find_dof(in->sk, msyn_skeleton_flexion_dofs[j]);
-    }
-    if (!status && job->params) { // unknown DOF, sign-changing moment arms: before any work
-        dJointID hinge[3];
-        char why[400];
-        for (int j = 0; j < 3; j++)
-            hinge[j] = in->sk->dof_joint[in->flex[j]];
-        if (msyn_param_set_check(&in->params, msyn_arm_dof_names, hinge, 3, why, sizeof why)) {
-            snprintf(err, sizeof err, "%s: %s", job->params, why);
-            status = bad(job, err);
-        }
-    }
+        status = load_target(job, in);
     if (!status && (job->kinematics || job->bvh))
         status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in->sk, in->t_offset,
                                       in->t[in->n_target - 1], in->dt, job->hold_arm, &in->kin);
+    if (!status)
+        status = follow_target(job, in);
     if (!status)
         status = job->emg ? load_emg(job, in) : load_synergies(job, in);
     if (!status && msyn_cli_mkdir(job->cmd, job->out))
@@ -689,17 +806,19 @@ static int run_pipeline(const msyn_job *job, const inputs *in, msyn_pipeline_res
 {
     char err[512];
     int status = MSYN_EXIT_OK;
-    msyn_pipeline_input pin = {.skeleton = in->sk, .dof_names = msyn_arm_dof_names,
+    msyn_pipeline_input pin = {.skeleton = in->sk, .dof_names = in->dofs.name, .n_dofs = in->nd,
                                .kinematics = in->kin.n ? &in->kin.q : NULL,
                                .kinematics_rate = in->kin.n ? &in->kin.qd : NULL,
                                .target_time = in->t, .target = in->q, .n_target = in->n_target,
                                .params = &in->params, .W = in->ci.W,
                                .n_synergies = in->ci.n_synergies, .C_init = in->ci.C_init,
                                .dt = in->dt};
-    memcpy(pin.flexion_dof, in->flex, sizeof in->flex);
+    memcpy(pin.flexion_dof, in->dofs.dof, sizeof in->dofs.dof);
     msyn_pipeline_options opt = job->options;
+    memcpy(opt.adapt.dof_horizon, in->dof_horizon, sizeof opt.adapt.dof_horizon);
     if (isatty(2) && !job->quiet) {
         opt.calibrate.progress = calib_progress;
+        opt.calibrate.progress_ctx = (void *)&in->dofs;
         opt.adapt.progress = adapt_progress;
     }
     int rc = msyn_pipeline_run(&pin, &opt, res, err, sizeof err);

@@ -41,15 +41,15 @@ void skeleton_bodies_sample(const msyn_skeleton *sk, double *pos, double *quat)
     msyn_gltf_sample_bodies(sk->body, sk->n_bodies, pos, quat);
 }
 
-static void pose(msyn_skeleton *sk, double *q, const int flex[3], const double qf[3])
+static void pose(msyn_skeleton *sk, double *q, const int *flex, int n_flex, const double *qf)
 {
-    for (int j = 0; j < 3; j++)
+    for (int j = 0; j < n_flex; j++)
         q[flex[j]] = qf[j];
     msyn_skeleton_set_pose(sk, q, NULL);
 }
 
 int skeleton_bodies_add_posed(run_bodies *rb, msyn_skeleton *sk, const msyn_signal *kin,
-                              double t_kin, const int flex[3], const double q_sim[3],
+                              double t_kin, const int *flex, int n_flex, const double *q_sim,
                               const double *q_rec, double t_out, const double *props_pos,
                               const double *props_quat, const double *curves)
 {
@@ -63,10 +63,10 @@ int skeleton_bodies_add_posed(run_bodies *rb, msyn_skeleton *sk, const msyn_sign
     int cursor = 0;
     if (kin)
         msyn_signal_at(kin, t_kin, q, &cursor);
-    pose(sk, q, flex, q_sim);
+    pose(sk, q, flex, n_flex, q_sim);
     skeleton_bodies_sample(sk, pos, quat);
     if (ghost) {
-        pose(sk, q, flex, q_rec);
+        pose(sk, q, flex, n_flex, q_rec);
         skeleton_bodies_sample(sk, pos + 3 * ns, quat + 4 * ns);
         for (int i = 0; i < ns; i++)
             pos[3 * (ns + i) + 1] += SKELETON_GHOST_DY;

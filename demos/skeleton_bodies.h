@@ -21,10 +21,10 @@ int skeleton_bodies_init(run_bodies *rb, const msyn_skeleton *sk, int ghost,
 /// The segments' world poses now into pos (n_bodies x 3), quat (n_bodies x 4).
 void skeleton_bodies_sample(const msyn_skeleton *sk, double *pos, double *quat);
 /// One sample by posing sk (which it moves): every DOF from kin at time t_kin
-/// (NULL: the reference pose), the flexion DOF at q_sim (rad), and for the ghost
+/// (NULL: the reference pose), the n_flex driven DOF flex[] at q_sim (rad), and for the ghost
 /// at q_rec; props_pos/quat the props' poses (or NULL: at the origin).
 int skeleton_bodies_add_posed(run_bodies *rb, msyn_skeleton *sk, const msyn_signal *kin,
-                              double t_kin, const int flex[3], const double q_sim[3],
+                              double t_kin, const int *flex, int n_flex, const double *q_sim,
                               const double *q_rec, double t_out, const double *props_pos,
                               const double *props_quat, const double *curves);
 
