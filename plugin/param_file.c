@@ -109,6 +109,15 @@ static int known_keys(json_object *o, const char *const *keys, const char *path,
     return 0;
 }
 
+// An optional "source" (where the values come from): text for people, not kept.
+static int source_text(json_object *o, const char *path, const char *where, char *err, size_t n)
+{
+    json_object *v;
+    if (json_object_object_get_ex(o, "source", &v) && !json_object_is_type(v, json_type_string))
+        return msyn_fail(err, n, MSYN_EPARSE, "%s: %s.source: must be a string", path, where);
+    return 0;
+}
+
 static int read_activation(json_object *root, const char *path, msyn_activation_params *a,
                            char *err, size_t n)
 {
@@ -223,7 +232,7 @@ static int read_muscle(json_object *o, int i, const char *path, msyn_param_set *
         return msyn_fail(err, n, MSYN_EPARSE, "%s: %s: must be an object", path, where);
     static const char *const keys[] = {"name", "joint", "f0", "l_opt", "l_tendon", "l_rest",
                                        "moment_arm", "q_rest_deg", "v_max", "curves",
-                                       "moment_arm_slope", "moment_arms", NULL};
+                                       "moment_arm_slope", "moment_arms", "source", NULL};
     const char *name, *joint = NULL, *curves;
     msyn_muscle_def d = msyn_default_muscle_def();
     msyn_moment_arm_def arms[MSYN_PARAMS_MAX_ARMS];
@@ -231,6 +240,8 @@ static int read_muscle(json_object *o, int i, const char *path, msyn_param_set *
     double q_rest_deg = 0.0;
     int has_arms = json_object_object_get_ex(o, "moment_arms", NULL);
     int rc = known_keys(o, keys, path, where, err, n);
+    if (!rc)
+        rc = source_text(o, path, where, err, n);
     if (!rc)
         rc = text(o, path, where, "name", &name, err, n);
     if (!rc && has_arms) {
@@ -308,9 +319,11 @@ int msyn_param_set_read(const char *path, msyn_param_set *ps, char *err, size_t 
     } else if (!json_object_is_type(root, json_type_object)) {
         rc = msyn_fail(err, n, MSYN_EPARSE, "%s: the top level must be an object", path);
     } else {
-        static const char *const keys[] = {"activation", "muscles", NULL};
+        static const char *const keys[] = {"activation", "muscles", "source", NULL};
         json_object *arr;
         rc = known_keys(root, keys, path, "top level", err, n);
+        if (!rc)
+            rc = source_text(root, path, "top level", err, n);
         if (!rc)
             rc = read_activation(root, path, &ps->activation, err, n);
         if (!rc && !json_object_object_get_ex(root, "muscles", &arr))

@@ -10,6 +10,8 @@
 // each DOF's r in m, a number (constant) or the coefficients c0, c1, ... of
 // r(q) = c0 + c1 q + ... (q in rad, up to MSYN_MOMENT_ARM_TERMS), and
 // "q_rest_deg" either one number (every DOF) or an object with the same keys.
+// An optional "source" string (top level and per muscle) says where the values
+// come from; it is checked to be text and not kept (a written file has none).
 // Every other field is required; unknown keys, wrong types and out-of-bound values
 // are errors naming the file and the key.
 #ifndef MSYN_PARAM_FILE_H

@@ -1,7 +1,7 @@
 // The pipeline end to end on the bundled recorded twin (msyn demo): each
 // stage's r2, the report's fields, the same bytes twice; twins of two other
 // seeds with the same settings; the CMU pitch (real mocap), where further
-// passes pay; the paper's mode; and bad input.
+// passes pay; the paper's mode; a parameter file's own muscle set; and bad input.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -213,6 +213,60 @@ static void paper_mode_goes_on_past_a_diverging_replay(void **s)
     json_object_put(r);
 }
 
+// The bundled shoulder-elbow set (models/data/muscles/elbow_shoulder.json): eight
+// muscles, two of them two-joint, over shoulder and elbow flexion; the wrist
+// follows the target. The twin's EMG mapped onto them by name.
+static const char es_params[] = "models/data/muscles/elbow_shoulder.json";
+static const char es_channels[] = "DeltA=deltoid_anterior,DeltP=deltoid_posterior,TrpLg=TRIlong,"
+                                  "TrpLt=TRIlat,TrpLt=TRImed,Bic=BIClong,Bic=BICshort,Bic=BRA";
+
+static void muscle_set_from_the_parameter_file(void **s)
+{
+    (void)s;
+    char args[1200], path[400], line[4096];
+    const char *twin = "models/data/twin";
+    snprintf(args, sizeof args, "pipeline --target %s/target.csv --emg %s/emg.csv --kinematics "
+             "%s/kinematics.csv --params %s --channels %s --passes 1 --out %s/es", twin, twin, twin,
+             es_params, es_channels, test_dir);
+    json_object *r = run_for_report(args, "es"), *st, *r2, *v;
+    for (int j = 0; j < 2; j++) { // the driven DOF, by the skeleton's order
+        double cal = stage_r2(r, 1, dofs[j]), ad = stage_r2(r, 2, dofs[j]);
+        print_message("elbow_shoulder %-8s r2 raw %.4f calibrated %.4f adapted %.4f\n", dofs[j],
+                      stage_r2(r, 0, dofs[j]), cal, ad);
+        assert_true(ad >= 0.98); // measured 0.9995 / 0.995 with 3 passes kept; one pass here
+    }
+    // the wrist is not muscle-driven: no r2 for it
+    assert_true(json_object_object_get_ex(r, "stages", &st));
+    assert_true(json_object_object_get_ex(json_object_array_get_idx(st, 2), "r2", &r2));
+    assert_int_equal(json_object_object_length(r2), 2);
+    assert_false(json_object_object_get_ex(r2, "wrist", &v));
+    json_object *params, *muscles; // the model's muscles by name
+    assert_true(json_object_object_get_ex(r, "params", &params));
+    assert_true(json_object_object_get_ex(params, "muscles", &muscles));
+    assert_int_equal(json_object_array_length(muscles), 8);
+    assert_true(json_object_object_get_ex(json_object_array_get_idx(muscles, 7), "name", &v));
+    assert_string_equal(json_object_get_string(v), "BRA");
+    json_object_put(r);
+    snprintf(path, sizeof path, "%s/es/trajectories.csv", test_dir);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    fclose(fp);
+    assert_string_equal(line, "time_s,shoulder_flexion_recorded_deg,elbow_flexion_recorded_deg,"
+                              "shoulder_flexion_raw_deg,elbow_flexion_raw_deg,"
+                              "shoulder_flexion_calibrated_deg,elbow_flexion_calibrated_deg,"
+                              "shoulder_flexion_adapted_deg,elbow_flexion_adapted_deg\n");
+    snprintf(path, sizeof path, "%s/es/W.csv", test_dir); // a row per muscle, by name
+    fp = fopen(path, "r");
+    assert_non_null(fp);
+    int rows = 0, tri = 0;
+    while (fgets(line, sizeof line, fp))
+        rows++, tri += !strncmp(line, "TRIlong,", 8);
+    fclose(fp);
+    assert_int_equal(rows, 1 + 8);
+    assert_int_equal(tri, 1);
+}
+
 static void put(const char *name, const char *text)
 {
     char path[400];
@@ -288,17 +342,32 @@ static void bad_input(void **s)
     snprintf(text, sizeof text, six, "\"moment_arms\": {},");
     put("nodof.json", text);
     const char *twin = "models/data/twin";
+    {
+        FILE *in = fopen("models/data/twin/target.csv", "r"), *out;
+        char name[400], line[512];
+        snprintf(name, sizeof name, "%s/noelbow.csv", test_dir);
+        out = fopen(name, "w");
+        assert_non_null(in), assert_non_null(out);
+        while (fgets(line, sizeof line, in)) { // time_s,shoulder,elbow,wrist -> without elbow
+            char *c0 = strchr(line, ','), *c1 = c0 ? strchr(c0 + 1, ',') : NULL;
+            char *c2 = c1 ? strchr(c1 + 1, ',') : NULL;
+            if (c2)
+                memmove(c1, c2, strlen(c2) + 1);
+            fputs(line, out);
+        }
+        fclose(in), fclose(out);
+    }
     struct {
         char args[800];
         const char *message;
-    } cases[13];
+    } cases[16];
     int n = 0;
     snprintf(cases[n].args, 800, "--target %s/short.csv --synergies %s/Wok.csv --coeffs %s/C.csv", test_dir, test_dir, test_dir);
     cases[n++].message = "shorter than two control intervals";
     snprintf(cases[n].args, 800, "--target %s/uneven.csv --synergies %s/Wok.csv --coeffs %s/C.csv", test_dir, test_dir, test_dir);
     cases[n++].message = "uneven.csv:4:1 (time_s): sampling is not uniform";
     snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/W.csv --coeffs %s/C.csv", twin, test_dir, test_dir);
-    cases[n++].message = "rows must name the model muscles m1..m6";
+    cases[n++].message = "rows must name the model's muscles (those of the default parameters)";
     snprintf(cases[n].args, 800, "--target %s/target.csv --synergies %s/Wok.csv --coeffs %s/Cneg.csv", twin, test_dir, test_dir);
     cases[n++].message = "Cneg.csv:3:2";
     snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg500.csv", twin, test_dir);
@@ -323,6 +392,18 @@ static void bad_input(void **s)
     cases[n++].message = "--dof-weights: 'r2' is not balanced or equal";
     snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --passes 9", twin, twin);
     cases[n++].message = "--passes: '9' is not an integer in [1, 8]";
+    // the parameter file's muscle set: a --channels muscle it lacks, a driven DOF the target lacks
+    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --params %s --channels "
+             "%s,Bic=biceps", twin, twin, es_params, es_channels);
+    cases[n++].message = "--channels: 'Bic=biceps': the model has no muscle 'biceps' "
+                         "(models/data/muscles/elbow_shoulder.json has muscles: deltoid_anterior,";
+    snprintf(cases[n].args, 800, "--target %s/noelbow.csv --emg %s/emg.csv --params %s --channels %s",
+             test_dir, twin, es_params, es_channels);
+    cases[n++].message = "noelbow.csv:1: no column 'elbow_flexion_deg' (the driven DOF elbow_flexion)";
+    snprintf(cases[n].args, 800, "--target %s/target.csv --emg %s/emg.csv --params %s", twin, twin,
+             es_params);
+    cases[n++].message = "emg.csv:1: no channel 'deltoid_anterior' for muscle deltoid_anterior "
+                         "(give --channels)";
     for (int i = 0; i < n; i++) {
         char args[8192], out[400];
         snprintf(out, sizeof out, "%s/bad%d", test_dir, i);
@@ -340,6 +421,7 @@ static void bad_input(void **s)
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(bad_input), cmocka_unit_test(demo_on_the_twin),
+                                       cmocka_unit_test(muscle_set_from_the_parameter_file),
                                        cmocka_unit_test(seed_2), cmocka_unit_test(seed_3),
                                        cmocka_unit_test(cmu_pitch_with_further_passes),
                                        cmocka_unit_test(paper_mode_goes_on_past_a_diverging_replay)};
