@@ -99,6 +99,14 @@ static void valid_one_muscle(void **s)
     assert_int_equal(msyn_param_set_read(put(muscle_file(NULL, NULL)), &ps, err, sizeof err), 0);
     assert_int_equal(ps.n_muscles, 1);
     assert_true(fabs(ps.muscles[0].q_rest - 10 * M_PI / 180) < 1e-15);
+    // a "source" text per muscle is accepted (and not kept)
+    assert_int_equal(msyn_param_set_read(put(muscle_file("source", "\"Holzbaur et al. 2005\"")),
+                                         &ps, err, sizeof err), 0);
+    assert_int_equal(ps.n_muscles, 1);
+    char *json = msyn_param_set_to_json(&ps);
+    assert_non_null(json);
+    assert_null(strstr(json, "source"));
+    free(json);
 }
 
 static void refused(void **s)
@@ -118,6 +126,7 @@ static void refused(void **s)
         {"curves", "\"rengifo2010\"", "muscles[0].curves: \"rengifo2010\" is not"},
         {"name", "\"\"", "muscles[0].name: must have 1..31 characters"},
         {"joint", "7", "muscles[0].joint: must be a string"},
+        {"source", "7", "p.json: muscles[0].source: must be a string"},
     };
     static msyn_param_set ps;
     for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++) {
@@ -143,6 +152,7 @@ static void refused(void **s)
         {"{\"activation\": {\"tau_ne\": 0.001, \"tau_act\": 0.05, \"tau_deact\": 0.05}, \"muscles\": []}",
          "muscles: must be a non-empty array"},
         {"{\"extra\": 1}", "p.json: top level: unknown key \"extra\""},
+        {"{\"source\": [1]}", "p.json: top level.source: must be a string"},
     };
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         char err[256] = "";

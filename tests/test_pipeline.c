@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "csv_table.h"
 #include "test_cli.h"
 #include <json.h>
 #include <math.h>
@@ -265,6 +266,30 @@ static void muscle_set_from_the_parameter_file(void **s)
     fclose(fp);
     assert_int_equal(rows, 1 + 8);
     assert_int_equal(tri, 1);
+    // the wrist, which no muscle drives, follows the target's wrist_flexion_deg: the
+    // hand's rotation from the forearm in bodies.csv is that angle (the twin's
+    // kinematics hold the wrist's deviation at 0, so it is the whole rotation)
+    msyn_table b, t;
+    char err[256];
+    snprintf(path, sizeof path, "%s/es/bodies.csv", test_dir);
+    assert_int_equal(msyn_table_read(path, 0, &b, err, sizeof err), 0);
+    assert_int_equal(msyn_table_read("models/data/twin/target.csv", 0, &t, err, sizeof err), 0);
+    assert_int_equal(b.n_rows, t.n_rows);
+    int fa = msyn_table_column(&b, "r_forearm_qw"), ha = msyn_table_column(&b, "r_hand_qw");
+    int wr = msyn_table_column(&t, "wrist_flexion_deg");
+    assert_true(fa > 0 && ha > 0 && wr > 0);
+    double worst = 0;
+    for (int k = 0; k < b.n_rows; k++) {
+        const double *p = b.data + (size_t)k * (size_t)b.n_cols, *f = p + fa, *h = p + ha;
+        double w = f[0] * h[0] + f[1] * h[1] + f[2] * h[2] + f[3] * h[3]; // of conj(f) h
+        double angle = 2 * acos(fmin(1.0, fabs(w))) * 180 / M_PI;
+        double err_deg = fabs(angle - fabs(t.data[(size_t)k * (size_t)t.n_cols + (size_t)wr]));
+        worst = err_deg > worst ? err_deg : worst;
+    }
+    print_message("elbow_shoulder: the hand's angle to the forearm vs the target's wrist: "
+                  "at most %.2g deg apart\n", worst);
+    assert_true(worst < 0.01);
+    msyn_table_free(&b), msyn_table_free(&t);
 }
 
 static void put(const char *name, const char *text)
