@@ -15,7 +15,7 @@ typedef struct msyn_job {
     const char *synergies, *coeffs; ///< W.csv and C.csv instead of EMG
     const char *kinematics;  ///< CSV of the other DOF, or
     const char *bvh;         ///< a BVH whose other DOF are followed
-    const char *params;      ///< initial muscle parameters (default: the six defaults)
+    const char *params;      ///< the muscle set: its muscles and the DOF they drive (default: the six defaults)
     const char *out;         ///< output directory
     const char *report;      ///< report path (default OUT/report.json)
     const char *truth;       ///< a twin's truth.json, reported beside the results (demo)
