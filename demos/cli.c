@@ -21,6 +21,24 @@ int msyn_cli_double(const char *cmd, const char *opt, const char *text, double *
     return 0;
 }
 
+int msyn_cli_doubles(const char *cmd, const char *opt, const char *text, int n, double *out)
+{
+    const char *p = text;
+    for (int i = 0; i < n; i++) {
+        char *end;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || errno == ERANGE || !isfinite(v) || *end != (i + 1 < n ? ',' : '\0')) {
+            fprintf(stderr, "msyn %s: --%s: '%s' is not %d finite numbers separated by commas\n",
+                    cmd, opt, text, n);
+            return -1;
+        }
+        out[i] = v;
+        p = end + 1;
+    }
+    return 0;
+}
+
 int msyn_cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out)
 {
     char *end;

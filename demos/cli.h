@@ -29,6 +29,8 @@ int msyn_cmd_batch(int argc, char **argv);
 
 /// Parse a finite double option value; on error print "msyn NAME: --OPT: ..." and return -1.
 int msyn_cli_double(const char *cmd, const char *opt, const char *text, double *out);
+/// Parse exactly n comma-separated finite doubles ("1.5,4.2"); as above.
+int msyn_cli_doubles(const char *cmd, const char *opt, const char *text, int n, double *out);
 /// Parse an integer option value within [lo, hi]; as above.
 int msyn_cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 /// mkdir -p; 0 or -1 with a message naming the directory.

@@ -14,6 +14,7 @@ static void help(FILE *fp)
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
             "                     [--params P.json] [--synergy-count N] [--hold-arm] [--dt S]\n"
             "                     [--dof-weights balanced|equal] [--passes N] [--threads N]\n"
+            "                     [--load KG --load-window T0,T1 [--load-bounds LO,HI] [--load-body B]]\n"
             "                     --out DIR [--report FILE.json] [--glb FILE.glb]\n\n"
             "Replay a recorded throw on the skeleton's muscle-driven arm from muscle synergies\n"
             "(paper fig. 6): raw replay, muscle parameter calibration (eq. 12, NLopt BOBYQA),\n"
@@ -65,11 +66,17 @@ static void help(FILE *fp)
             "                      params_calibrated.json, angles_<stage>.png, coefficients.png,\n"
             "                      synergies.png, bodies.json + bodies.csv (every body's pose per\n"
             "                      sample: `msyn export`, `msyn view`)\n"
+            "  --load KG           a load held in the hand (a box) from T0 to T1 s of the target\n"
+            "  --load-window T0,T1 file's time: a body welded to the hand, its weight and inertia\n"
+            "                      (a 0.1 m solid sphere's) carried by ODE, in every stage\n"
+            "  --load-bounds LO,HI calibrate its mass within these kg with the muscles (reported)\n"
+            "  --load-body B       the holding body (default r_hand; its centre of mass)\n"
             "  --report FILE.json  the report elsewhere\n"
             "  --glb FILE.glb      also the run as glTF 2.0 (`msyn export DIR --glb` makes the same)\n");
 }
 
-enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES, O_THREADS };
+enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES, O_THREADS,
+       O_LOAD, O_LOAD_WINDOW, O_LOAD_BOUNDS, O_LOAD_BODY };
 
 // Options set after all are read: --dof-weights and --passes override what --adapt set.
 typedef struct late_options {
@@ -110,6 +117,30 @@ static int parse_value(msyn_job *job, late_options *late, int c, const char *arg
             return MSYN_EXIT_BAD_INPUT;
         late->threads = (int)v;
         return 0;
+    case O_LOAD:
+        if (msyn_cli_double("pipeline", "load", arg, &job->load_mass))
+            return MSYN_EXIT_BAD_INPUT;
+        if (!(job->load_mass > 0)) {
+            fprintf(stderr, "msyn pipeline: --load: %g kg is not > 0\n", job->load_mass);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        return 0;
+    case O_LOAD_WINDOW:
+        if (msyn_cli_doubles("pipeline", "load-window", arg, 2, job->load_window))
+            return MSYN_EXIT_BAD_INPUT;
+        if (!(job->load_window[1] > job->load_window[0])) {
+            fprintf(stderr, "msyn pipeline: --load-window: %s does not end after it starts\n", arg);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        return 0;
+    case O_LOAD_BOUNDS:
+        if (msyn_cli_doubles("pipeline", "load-bounds", arg, 2, job->load_bounds))
+            return MSYN_EXIT_BAD_INPUT;
+        if (!(job->load_bounds[0] > 0 && job->load_bounds[1] > job->load_bounds[0])) {
+            fprintf(stderr, "msyn pipeline: --load-bounds: %s is not 0 < LO < HI kg\n", arg);
+            return MSYN_EXIT_BAD_INPUT;
+        }
+        return 0;
     case O_COUNT:
         if (msyn_cli_int("pipeline", "synergy-count", arg, 1, 32, &v))
             return MSYN_EXIT_BAD_INPUT;
@@ -149,6 +180,9 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         {"dt", required_argument, 0, O_DT},        {"dof-weights", required_argument, 0, O_WEIGHTS},
         {"passes", required_argument, 0, O_PASSES}, {"glb", required_argument, 0, 'g'},
         {"threads", required_argument, 0, O_THREADS},
+        {"load", required_argument, 0, O_LOAD},    {"load-window", required_argument, 0, O_LOAD_WINDOW},
+        {"load-bounds", required_argument, 0, O_LOAD_BOUNDS},
+        {"load-body", required_argument, 0, O_LOAD_BODY},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
@@ -167,8 +201,9 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         case 'r': job->report = optarg; break;
         case 'g': job->glb = optarg; break;
         case O_HOLD: job->hold_arm = 1; break;
+        case O_LOAD_BODY: job->load_body = optarg; break;
         case O_WEIGHTS: case 'f': case 'T': case O_DT: case O_PASSES: case O_COUNT: case 'm':
-        case O_ADAPT: case O_THREADS:
+        case O_ADAPT: case O_THREADS: case O_LOAD: case O_LOAD_WINDOW: case O_LOAD_BOUNDS:
             status = parse_value(job, late, c, optarg);
             break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
@@ -198,6 +233,10 @@ static int check_args(const msyn_job *job, int argc, char **argv)
         bad = "give --kinematics or --bvh, not both";
     else if (job->channels && !job->emg)
         bad = "--channels maps EMG channels: it needs --emg";
+    else if (!!job->load_mass != !!(job->load_window[1] > job->load_window[0]))
+        bad = "--load and --load-window go together";
+    else if (!job->load_mass && (job->load_bounds[1] > 0 || job->load_body))
+        bad = "--load-bounds and --load-body need --load";
     else if (job->to >= 0 && !(job->to > job->from))
         bad = "--to must be after --from";
     if (bad)

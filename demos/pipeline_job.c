@@ -67,6 +67,7 @@ typedef struct inputs {
     char (*name_buf)[64];        // the EMG channels' names (EMG path)
     double extract_seconds;
     msyn_param_set params;
+    msyn_hand_load_def load;     // the hand load (load.holder 0: none)
 } inputs;
 
 static void free_inputs(inputs *in)
@@ -91,6 +92,23 @@ static int bad(const msyn_job *job, const char *msg)
 {
     say(job, msg);
     return MSYN_EXIT_BAD_INPUT;
+}
+
+// The job's hand load on the skeleton, its window moved into the target's time
+// from 0; 0 or an exit status with the message said.
+static int load_hand_load(const msyn_job *job, inputs *in)
+{
+    const char *name = job->load_body ? job->load_body : "r_hand";
+    int b = msyn_skeleton_find_body(in->sk, name);
+    if (b < 0) {
+        char err[256];
+        snprintf(err, sizeof err, "--load-body: the skeleton has no body '%s'", name);
+        return bad(job, err);
+    }
+    in->load = (msyn_hand_load_def){.holder = in->sk->body[b], .mass = job->load_mass,
+                                    .radius = 0.1, .t_on = job->load_window[0] - in->t_offset,
+                                    .t_off = job->load_window[1] - in->t_offset};
+    return 0;
 }
 
 // Target: the design's trajectory CSV, uniformly sampled, cut to [from, to].
@@ -518,6 +536,26 @@ static int write_outputs(const msyn_job *job, const inputs *in, const msyn_pipel
     return rc;
 }
 
+// The report's "load": the body, window (file time), initial and final mass, bounds.
+static json_object *load_object(const msyn_job *job, const msyn_pipeline_result *res)
+{
+    json_object *o = json_object_new_object(), *w = json_object_new_array();
+    json_object_object_add(o, "body", json_object_new_string(job->load_body ? job->load_body
+                                                                            : "r_hand"));
+    json_object_array_add(w, json_object_new_double(job->load_window[0]));
+    json_object_array_add(w, json_object_new_double(job->load_window[1]));
+    json_object_object_add(o, "window_s", w);
+    json_object_object_add(o, "mass_initial_kg", json_object_new_double(job->load_mass));
+    json_object_object_add(o, "mass_kg", json_object_new_double(res->load_mass));
+    if (job->load_bounds[1] > 0) {
+        json_object *b = json_object_new_array();
+        json_object_array_add(b, json_object_new_double(job->load_bounds[0]));
+        json_object_array_add(b, json_object_new_double(job->load_bounds[1]));
+        json_object_object_add(o, "bounds_kg", b);
+    }
+    return o;
+}
+
 static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeline_result *res)
 {
     json_object *r = json_object_new_object(), *stages = json_object_new_array();
@@ -532,6 +570,8 @@ static int write_report(const msyn_job *job, const inputs *in, const msyn_pipeli
     json_object_object_add(r, "stages", stages);
     json_object_object_add(r, "c_correlation", json_object_new_double(res->c_correlation));
     json_object_object_add(r, "total_seconds", json_object_new_double(res->total_seconds));
+    if (in->load.holder)
+        json_object_object_add(r, "load", load_object(job, res));
     json_object *x = json_object_new_object();
     json_object_object_add(x, "source", json_object_new_string(job->emg ? "emg" : "given"));
     json_object_object_add(x, "n_synergies", json_object_new_int(in->ci.n_synergies));
@@ -674,6 +714,8 @@ static int load_inputs(const msyn_job *job, inputs *in)
             status = bad(job, err);
         }
     }
+    if (!status && job->load_mass > 0)
+        status = load_hand_load(job, in);
     if (!status && (job->kinematics || job->bvh))
         status = msyn_kinematics_load(job->cmd, job->kinematics, job->bvh, in->sk, in->t_offset,
                                       in->t[in->n_target - 1], in->dt, job->hold_arm, &in->kin);
@@ -695,9 +737,10 @@ static int run_pipeline(const msyn_job *job, const inputs *in, msyn_pipeline_res
                                .target_time = in->t, .target = in->q, .n_target = in->n_target,
                                .params = &in->params, .W = in->ci.W,
                                .n_synergies = in->ci.n_synergies, .C_init = in->ci.C_init,
-                               .dt = in->dt};
+                               .dt = in->dt, .load = in->load.holder ? &in->load : NULL};
     memcpy(pin.flexion_dof, in->flex, sizeof in->flex);
     msyn_pipeline_options opt = job->options;
+    memcpy(opt.calibrate.load_mass_range, job->load_bounds, sizeof job->load_bounds);
     if (isatty(2) && !job->quiet) {
         opt.calibrate.progress = calib_progress;
         opt.adapt.progress = adapt_progress;

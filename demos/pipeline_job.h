@@ -24,6 +24,10 @@ typedef struct msyn_job {
     int n_synergies;         ///< 0: chosen by VAF 0.90
     int hold_arm;            ///< hold the right arm's non-flexion DOF at their first value
     double dt;               ///< simulation step (s), dividing the target's period
+    double load_mass;        ///< kg held in the hand over load_window (0: no load)
+    double load_window[2];   ///< when, in the target file's time (s)
+    double load_bounds[2];   ///< the mass calibrated within these (kg); {0, 0}: it stays
+    const char *load_body;   ///< the holding body (NULL: "r_hand")
     int quiet;               ///< print nothing on success, no progress (benchmarks, batches)
     char *error;             ///< if non-null: the failure's message (error_len bytes)
     size_t error_len;

@@ -111,6 +111,7 @@ static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
     res->passes = 1;
     for (int pass = 1; pass < opt->passes && pass < MSYN_PIPELINE_MAX_PASSES; pass++) {
         memcpy(kept, model->params, sizeof *kept * (size_t)M);
+        double kept_mass = sim->def.load ? msyn_hand_load_get_def(sim->def.load)->mass : 0.0;
         msyn_calibrate_result cr = {0};
         msyn_adapt_result ar;
         int rc = msyn_calibrate(sim, model, st, res->C_adapted, dof, &cp, &cr, err, n);
@@ -127,6 +128,8 @@ static int refine(msyn_throw_sim *sim, msyn_model *model, msyn_state *st,
         if (!(cost < res->pass_cost[pass - 1])) {
             for (int i = 0; i < M; i++)
                 msyn_model_set_params(model, i, &kept[i], NULL, 0);
+            if (sim->def.load)
+                msyn_hand_load_set_mass(sim->def.load, kept_mass, NULL, 0);
             if (err && n)
                 err[0] = '\0';
             break;
@@ -205,8 +208,12 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
                          .target_time = in->target_time, .target = in->target, .n_target = T,
                          .dt = in->dt, .n_dofs = nd};
     memcpy(td.flexion_dof, in->flexion_dof, sizeof in->flexion_dof);
-    msyn_throw_sim sim;
-    rc = msyn_throw_sim_init(&sim, &td, model, err, n);
+    msyn_hand_load *load = NULL;
+    if (in->load && !(td.load = load = msyn_hand_load_create(in->skeleton->world, in->load, err, n)))
+        rc = MSYN_EINVAL;
+    msyn_throw_sim sim = {0};
+    if (!rc)
+        rc = msyn_throw_sim_init(&sim, &td, model, err, n);
     const int all[MSYN_THROW_MAX_DOFS] = {1, 1, 1, 1, 1, 1, 1};
     msyn_input_mode mode = opt->adapt.input;
     msyn_calibrate_options co = opt->calibrate;
@@ -239,6 +246,8 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
             rc = msyn_calibrate(&sim, model, st, in->C_init, dof, &co, &res->calib, err, n);
         if (!rc)
             store_params(model, &res->calibrated);
+        if (!rc && load)
+            res->load_mass = msyn_hand_load_get_def(load)->mass;
         if (!rc && msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[1].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "calibrated replay diverged");
         if (!rc)
@@ -266,6 +275,9 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
     msyn_rollout_team_destroy(team);
     if (sim.start)
         msyn_throw_sim_free(&sim);
+    if (load) // the last calibration's mass (a later pass calibrates it again)
+        res->load_mass = msyn_hand_load_get_def(load)->mass;
+    msyn_hand_load_destroy(load);
     msyn_state_destroy(st);
     msyn_model_destroy(model);
     for (int i = 0; i < res->calibrated.n_muscles; i++)

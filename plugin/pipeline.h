@@ -36,6 +36,10 @@ typedef struct msyn_pipeline_input {
     int n_synergies;
     const double *C_init;          ///< n_target x N extracted coefficients, aligned to the target
     double dt;                     ///< simulation step (s)
+    /// optional: a load the hand holds (plugin/hand_load.h; holder a body of the
+    /// skeleton, window in the target's time), in every stage; its mass is
+    /// calibrated with the muscles when opt->calibrate.load_mass_range is set
+    const msyn_hand_load_def *load;
 } msyn_pipeline_input;
 
 /// Stage settings. How W C drives the muscles is adapt.input at every stage:
@@ -82,6 +86,7 @@ typedef struct msyn_pipeline_result {
     msyn_param_set calibrated;     ///< P after calibration (the initial P if skipped)
     double *C_adapted;             ///< n_target x N (C_init if adaptation is skipped)
     double c_correlation;          ///< Pearson correlation of C_adapted with C_init
+    double load_mass;              ///< the hand load's mass after calibration (kg), 0 without one
     msyn_calibrate_result calib;
     msyn_adapt_result adapt;
     /// Calibration + adaptation passes kept (>= 1). The "adapted" stage,
