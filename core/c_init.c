@@ -76,6 +76,31 @@ int msyn_c_init_from_emg(const double *raw, int m, int n_samples, double fs,
     if (rc)
         return rc;
     int N = nmf.k, nc = nmf.n;
+    if (opt->times) { // C(t) at the motion's own times
+        rc = nc < 2 ? msyn_fail(err, n, MSYN_EINVAL, "C_init: %d coefficient samples (>= 2)", nc)
+                    : alloc_out(out, N, m, n_muscles, n_target, err, n);
+        for (int k = 0; !rc && k < n_target; k++) {
+            double x = opt->times[k] * rate;
+            if (!isfinite(x))
+                rc = msyn_fail(err, n, MSYN_EINVAL, "C_init: time %d is not finite", k);
+            x = x < 0 ? 0 : x > nc - 1 ? nc - 1 : x;
+            int i = x >= nc - 1 ? nc - 2 : (int)x;
+            double w = x - i;
+            for (int j = 0; !rc && j < N; j++)
+                out->C_init[(size_t)k * (size_t)N + (size_t)j] =
+                    (1 - w) * nmf.C[(size_t)j * (size_t)nc + (size_t)i] +
+                    w * nmf.C[(size_t)j * (size_t)nc + (size_t)i + 1];
+        }
+        if (!rc) {
+            memcpy(out->W_all, nmf.W, sizeof(double) * (size_t)m * (size_t)N);
+            keep_rows(out, muscle_channel);
+            out->vaf = nmf.vaf, out->rate = rate;
+        } else {
+            msyn_c_init_free(out);
+        }
+        msyn_nmf_free(&nmf);
+        return rc;
+    }
     // the throws in C, averaged on a normalised time base, stretched to the target
     msyn_segment_def sd = {.threshold = opt->threshold, .smooth = (int)lround(opt->smooth * rate),
                            .min_gap = (int)lround(opt->min_gap * rate),

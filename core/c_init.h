@@ -25,6 +25,11 @@ typedef struct msyn_c_init_options {
     double min_gap;           ///< quieter stretches shorter than this (s) are bridged (0.1)
     double min_length;        ///< active stretches shorter than this (s) are no throw (0.3)
     int max_throws;           ///< throws averaged at most (256)
+    /// NULL (default): the throws above. Else n_target times (s, from the EMG's
+    /// first sample) at which C_init samples the extracted C(t) itself (linear
+    /// between its samples, held past its ends): one recording whose EMG and
+    /// motion share a clock, C(t) time-aligned with the motion, no averaging.
+    const double *times;
 } msyn_c_init_options;
 
 /// The paper's extraction (msyn_default_extract_def: N by VAF 0.90) and the
@@ -45,7 +50,8 @@ typedef struct msyn_c_init {
 /// raw: n_channels x n_samples at fs, channel-major (raw[c * n_samples + t]);
 /// muscle_channel[i]: the channel feeding model muscle i (n_muscles of them);
 /// n_target >= 2 samples of C_init. 0 or a negative code with a message
-/// (MSYN_EINVAL: bad arguments, or no throw found in the synergy activity).
+/// (MSYN_EINVAL: bad arguments, a time that is not finite, or no throw found
+/// in the synergy activity).
 int msyn_c_init_from_emg(const double *raw, int n_channels, int n_samples, double fs,
                          const int *muscle_channel, int n_muscles, int n_target,
                          const msyn_c_init_options *opt, msyn_c_init *out, char *err,

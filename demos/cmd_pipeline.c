@@ -9,7 +9,7 @@
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: msyn pipeline --target T.csv (--emg E.csv [--channels CH=m1,...] |\n"
+            "usage: msyn pipeline --target T.csv (--emg E.csv [--channels CH=m1,...] [--emg-aligned] |\n"
             "                     --synergies W.csv --coeffs C.csv) [--kinematics K.csv | --bvh F.bvh]\n"
             "                     [--from S --to S] [--mode joint|per-dof] [--adapt penalised|dynamics|paper]\n"
             "                     [--params P.json] [--synergy-count N] [--hold-arm] [--dt S]\n"
@@ -25,6 +25,9 @@ static void help(FILE *fp)
             "  --emg E.csv         raw EMG (>= 1 kHz): EMG chain + NMF (N by VAF 0.90, or\n"
             "                      --synergy-count), throws found in C(t) and averaged, stretched to\n"
             "                      the target\n"
+            "  --emg-aligned       the EMG was recorded with the motion (time 0 = the target\n"
+            "                      file's 0): C_init is C(t) at the target's times, no throw\n"
+            "                      averaging (one recording, e.g. from one C3D file)\n"
             "  --channels LIST     which channel feeds each model muscle, e.g.\n"
             "                      DeltA=m1,DeltP=m2,Bic=m3,TrpLg=m4,WrstF=m5,WrstE=m6 (the default when\n"
             "                      the EMG has no columns m1..m6)\n"
@@ -76,7 +79,7 @@ static void help(FILE *fp)
 }
 
 enum { O_CHANNELS = 256, O_COUNT, O_ADAPT, O_HOLD, O_DT, O_WEIGHTS, O_PASSES, O_THREADS,
-       O_LOAD, O_LOAD_WINDOW, O_LOAD_BOUNDS, O_LOAD_BODY };
+       O_LOAD, O_LOAD_WINDOW, O_LOAD_BOUNDS, O_LOAD_BODY, O_ALIGNED };
 
 // Options set after all are read: --dof-weights and --passes override what --adapt set.
 typedef struct late_options {
@@ -182,7 +185,7 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         {"threads", required_argument, 0, O_THREADS},
         {"load", required_argument, 0, O_LOAD},    {"load-window", required_argument, 0, O_LOAD_WINDOW},
         {"load-bounds", required_argument, 0, O_LOAD_BOUNDS},
-        {"load-body", required_argument, 0, O_LOAD_BODY},
+        {"load-body", required_argument, 0, O_LOAD_BODY}, {"emg-aligned", no_argument, 0, O_ALIGNED},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
@@ -202,6 +205,7 @@ static int parse_args(msyn_job *job, late_options *late, int argc, char **argv)
         case 'g': job->glb = optarg; break;
         case O_HOLD: job->hold_arm = 1; break;
         case O_LOAD_BODY: job->load_body = optarg; break;
+        case O_ALIGNED: job->emg_aligned = 1; break;
         case O_WEIGHTS: case 'f': case 'T': case O_DT: case O_PASSES: case O_COUNT: case 'm':
         case O_ADAPT: case O_THREADS: case O_LOAD: case O_LOAD_WINDOW: case O_LOAD_BOUNDS:
             status = parse_value(job, late, c, optarg);
@@ -233,6 +237,8 @@ static int check_args(const msyn_job *job, int argc, char **argv)
         bad = "give --kinematics or --bvh, not both";
     else if (job->channels && !job->emg)
         bad = "--channels maps EMG channels: it needs --emg";
+    else if (job->emg_aligned && !job->emg)
+        bad = "--emg-aligned needs --emg";
     else if (!!job->load_mass != !!(job->load_window[1] > job->load_window[0]))
         bad = "--load and --load-window go together";
     else if (!job->load_mass && (job->load_bounds[1] > 0 || job->load_body))

@@ -234,6 +234,13 @@ static int load_emg(const msyn_job *job, inputs *in)
         col[i] -= 1; // table columns to channels: the time column is not one
     msyn_c_init_options o = msyn_default_c_init_options();
     o.extract.n_synergies = job->n_synergies;
+    double *at = job->emg_aligned ? malloc(sizeof(double) * (size_t)in->n_target) : NULL;
+    if (at) // the target's samples on the EMG's clock (both from the file's time 0)
+        for (int k = 0; k < in->n_target; k++)
+            at[k] = in->t[k] + in->t_offset - t.data[0];
+    if (!rc && job->emg_aligned && !at)
+        rc = bad(job, "out of memory");
+    o.times = at;
     struct timespec ts0, ts1;
     clock_gettime(CLOCK_MONOTONIC, &ts0);
     if (!rc && msyn_c_init_from_emg(raw, t.n_cols - 1, t.n_rows, fs, col, MUSCLES, in->n_target, &o,
@@ -243,6 +250,7 @@ static int load_emg(const msyn_job *job, inputs *in)
     }
     clock_gettime(CLOCK_MONOTONIC, &ts1);
     in->extract_seconds = ts1.tv_sec - ts0.tv_sec + 1e-9 * (ts1.tv_nsec - ts0.tv_nsec);
+    free(at);
     free(raw);
     msyn_table_free(&t);
     return rc;

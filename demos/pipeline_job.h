@@ -23,6 +23,7 @@ typedef struct msyn_job {
     double from, to;         ///< window of the target (s); to < 0: to the end
     int n_synergies;         ///< 0: chosen by VAF 0.90
     int hold_arm;            ///< hold the right arm's non-flexion DOF at their first value
+    int emg_aligned;         ///< the EMG shares the target's clock: C(t) at the target's times, no throw averaging
     double dt;               ///< simulation step (s), dividing the target's period
     double load_mass;        ///< kg held in the hand over load_window (0: no load)
     double load_window[2];   ///< when, in the target file's time (s)

@@ -1,7 +1,7 @@
 // EMG -> synergies -> C_init (core/c_init.h): given synergies stretched onto
 // the target at hand-computed points and their model rows picked; the bundled
-// twin's raw EMG gives its 22 throws and the model muscles' channel rows of W;
-// bad arguments named.
+// twin's raw EMG gives its 22 throws and the model muscles' channel rows of W,
+// or, time-aligned, C(t) itself at given times; bad arguments named.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,6 +14,7 @@
 #include "c_init.h"
 #include "csv_table.h"
 #include "errors.h"
+#include "synergy_extract.h"
 
 // W 3 x 2, C(t) at t = 0, 1, 2 s onto 5 target samples: t = 0, 0.5, 1, 1.5, 2.
 static void given_set_stretched(void **state)
@@ -82,6 +83,30 @@ static void twin_emg(void **state)
         peak = fmax(peak, ci.C_init[i]);
     }
     assert_true(peak > 0);
+    // time-aligned: C(t) itself at given times, against msyn_extract_synergies'
+    // C interpolated here by hand (at a sample, between two, before the start)
+    double at[4] = {0.5, 2.0 + 0.5 / ci.rate, -1.0, 3.25};
+    msyn_c_init_options oa = o;
+    oa.times = at;
+    msyn_c_init cj;
+    assert_int_equal(msyn_c_init_from_emg(raw, m, n, fs, ch, 3, 4, &oa, &cj, err, sizeof err), 0);
+    msyn_nmf_result nmf;
+    double rate;
+    assert_int_equal(msyn_extract_synergies(raw, m, n, fs, &o.extract, &nmf, &rate, err, sizeof err), 0);
+    assert_true(rate == ci.rate && nmf.k == 5 && cj.throws_found == 0);
+    for (int k = 0; k < 4; k++) {
+        double x = fmax(0.0, at[k] * rate);
+        int i = (int)floor(x);
+        double w = x - i;
+        for (int j = 0; j < 5; j++) {
+            const double *c = nmf.C + (size_t)j * (size_t)nmf.n;
+            assert_float_equal(cj.C_init[k * 5 + j], (1 - w) * c[i] + w * c[i + 1], 1e-12);
+        }
+    }
+    for (int i = 0; i < 15; i++)
+        assert_float_equal(cj.W[i], ci.W[i], 0);
+    msyn_nmf_free(&nmf);
+    msyn_c_init_free(&cj);
     msyn_c_init_free(&ci);
     ch[2] = m; // past the last channel
     assert_int_equal(msyn_c_init_from_emg(raw, m, n, fs, ch, 3, n_target, &o, &ci, err, sizeof err),
