@@ -24,7 +24,8 @@ static void help(FILE *fp)
             "whole paced, the release solved; continuation from the fitted neighbours.\n"
             "  --distances A:B:S  d grid in m (default 2:9:0.5)\n"
             "  --heights A:B:S    h grid in m (default 0:2:0.5)\n"
-            "  --threads N        worker threads (default 1); the atlas is the same for any N\n"
+            "  --threads N        worker threads (default: the number of cores); the atlas is\n"
+            "                     the same for any N\n"
             "  --plot ATLAS.json  draw its reachable region and each cell's error (PNG,\n"
             "                     default ATLAS.json with .png for .json)\n");
 }
@@ -249,7 +250,7 @@ int msyn_cmd_atlas(int argc, char **argv)
         return MSYN_EXIT_INTERNAL;
     }
     r->o = msyn_default_atlas_options();
-    r->threads = 1;
+    r->threads = 0; // the number of cores (msyn_pool_create)
     int status = parse_options(r, argc, argv);
     if (status < 0)
         status = r->plot ? plot(r->plot, r->out) : build(r);
