@@ -26,7 +26,8 @@ msyn_atlas_options msyn_default_atlas_options(void)
         .reach_radius = 0.1, .landing_scale = 0.01, .w_change = 0.01, .shift_scale = 0.02,
         .pace_scale = 0.05, .w_gain = 0.1, .gain_spread = 0.2, .w_release = 10.0, .release_scale = 0.02, .gain_max = 3.0,
         .shift_max = 0.15, .pace_min = 0.6, .pace_max = 1.4, .release_window = 0.1, .evals = 160,
-        .stop_error = 0.003, .predictive_stops = 1};
+        .stop_error = 0.003, .predictive_stops = 1, .burst_evals = 240, .burst_scale = 0.05,
+        .burst_len_max = 0.8, .burst_release_window = 0.3};
     return o;
 }
 
@@ -97,10 +98,11 @@ int msyn_throw_atlas_init(msyn_throw_atlas *a, const msyn_skel_throw *s,
     if (!(o->reach_radius > 0) || !(o->landing_scale > 0) || !(o->evals > 0) ||
         !(o->pace_min > 0) || !(o->pace_max >= o->pace_min) || !(o->gain_max > 0) ||
         !(o->shift_max >= 0) || !(o->release_window > 0) || !(o->shift_scale > 0) ||
-        !(o->pace_scale > 0) || !(o->release_scale > 0))
+        !(o->pace_scale > 0) || !(o->release_scale > 0) || !(o->burst_evals >= 0) ||
+        !(o->burst_scale > 0) || !(o->burst_len_max > 0) || !(o->burst_release_window > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "atlas options: reach_radius, landing_scale, evals, "
-                         "gain_max, release_window and the scales must be > 0, 0 < pace_min <= "
-                         "pace_max");
+                         "gain_max, release_window, burst_len_max and the scales must be > 0, "
+                         "burst_evals >= 0, 0 < pace_min <= pace_max");
     a->d0 = o->d0, a->dstep = o->dstep, a->h0 = o->h0, a->hstep = o->hstep;
     a->n_syn = s->n_syn, a->n_target = s->n_target;
     a->t0 = s->target_time[0], a->period = s->target_time[1] - s->target_time[0];
@@ -141,6 +143,11 @@ msyn_skel_throw_change msyn_throw_shape_change(const msyn_throw_atlas *a, const 
     for (int j = 0; j < a->n_syn; j++)
         c.gain[j] = sh->gain[j], c.shift[j] = sh->shift[j];
     c.pace = sh->pace, c.pivot = a->pivot, c.c_max = 1.0;
+    if (sh->bursts) {
+        c.bursts = 1, c.burst_ramp = MSYN_ATLAS_BURST_RAMP;
+        memcpy(c.burst_on, sh->burst_on, sizeof c.burst_on);
+        memcpy(c.burst_len, sh->burst_len, sizeof c.burst_len);
+    }
     return c;
 }
 
@@ -182,7 +189,8 @@ typedef struct cell_ctx {
     int cap, rollouts, diverged;
     nlopt_opt opt;
     double release_ref;         ///< the release the cost measures from: the start's
-    int mode;                   ///< 0: x = a gain factor on base; 1: x = the gains; 2: every number
+    int mode;                   ///< 0: x = a gain factor on base; 1: x = the gains; 2: every
+                                ///< number; 3: x = the bursts' (onset, length)
     msyn_throw_shape base;
     // the best so far
     double best_cost, best_error;
@@ -215,6 +223,13 @@ static msyn_throw_shape shape_of(const cell_ctx *f, const double *x)
 {
     int N = f->a->n_syn;
     msyn_throw_shape sh = f->base;
+    if (f->mode == 3) {
+        for (int j = 0; j < N; j++)
+            for (int b = 0; b < MSYN_ST_BURSTS; b++)
+                sh.burst_on[j][b] = x[2 * (j * MSYN_ST_BURSTS + b)],
+                sh.burst_len[j][b] = x[2 * (j * MSYN_ST_BURSTS + b) + 1];
+        return sh;
+    }
     for (int j = 0; j < N; j++)
         if (f->mode == 0)
             sh.gain[j] = fmin(f->o->gain_max, f->base.gain[j] * x[0]);
@@ -226,6 +241,29 @@ static msyn_throw_shape shape_of(const cell_ctx *f, const double *x)
             sh.shift[j] = x[N + j];
     }
     return sh;
+}
+
+// The smooth family's change from the recorded C(t) (the cost's w_change term).
+static double smooth_change(const msyn_atlas_options *o, int N, const msyn_throw_shape *sh)
+{
+    double mean = 0;
+    for (int j = 0; j < N; j++)
+        mean += sh->gain[j] / N;
+    double change = pow(log(sh->pace) / o->pace_scale, 2) + o->w_gain * N * (mean - 1) * (mean - 1);
+    for (int j = 0; j < N; j++)
+        change += pow((sh->gain[j] - mean) / o->gain_spread, 2) + pow(sh->shift[j] / o->shift_scale, 2);
+    return change;
+}
+
+// The burst family's change from the start's bursts (so neighbours stay alike).
+static double burst_change(const cell_ctx *f, const msyn_throw_shape *sh)
+{
+    double change = 0;
+    for (int j = 0; j < f->a->n_syn; j++)
+        for (int b = 0; b < MSYN_ST_BURSTS; b++)
+            change += pow((sh->burst_on[j][b] - f->base.burst_on[j][b]) / f->o->burst_scale, 2) +
+                      pow((sh->burst_len[j][b] - f->base.burst_len[j][b]) / f->o->burst_scale, 2);
+    return change;
 }
 
 static double cell_cost(unsigned nx, const double *x, double *grad, void *data)
@@ -245,20 +283,15 @@ static double cell_cost(unsigned nx, const double *x, double *grad, void *data)
                                   o->landing_scale, o->w_release, o->release_scale, f->release_ref);
     if (p.row < 0)
         return 1e6;
-    double mean = 0;
-    for (int j = 0; j < N; j++)
-        mean += sh.gain[j] / N;
-    double change = pow(log(sh.pace) / o->pace_scale, 2) + o->w_gain * N * (mean - 1) * (mean - 1);
-    for (int j = 0; j < N; j++)
-        change += pow((sh.gain[j] - mean) / o->gain_spread, 2) + pow(sh.shift[j] / o->shift_scale, 2);
+    double change = f->mode == 3 ? burst_change(f, &sh) : smooth_change(o, N, &sh);
     double cost = p.cost + o->w_change * change;
     if (cost < f->best_cost) {
         f->best_cost = cost, f->best_error = p.error, f->best = sh;
         memcpy(f->best_row, f->rows + 7 * p.row, sizeof f->best_row);
         memcpy(f->best_L, p.L, sizeof f->best_L);
     }
-    // a gain on the whole C(t) is a line search: done once within stop_error
-    if (p.error < o->stop_error && f->opt && f->mode == 0)
+    // a gain on the whole C(t) is a line search, the bursts a fallback: done once within stop_error
+    if (p.error < o->stop_error && f->opt && (f->mode == 0 || f->mode == 3))
         nlopt_force_stop(f->opt);
     return cost;
 }
@@ -272,7 +305,7 @@ static void fill_cell(const cell_ctx *f, msyn_atlas_cell *c)
     c->shape.release = f->best_row[0] - 0.5 * a->dt;
     c->error = f->best_error;
     c->reachable = c->error <= a->reach_radius;
-    c->bursts = 0;
+    c->bursts = c->shape.bursts;
     c->landing[0] = f->best_L[0] - a->spawn[0], c->landing[1] = f->best_L[1] - a->spawn[1];
     c->landing[2] = f->h;
     c->bearing = atan2(c->landing[1], c->landing[0]);
@@ -290,8 +323,9 @@ static void fill_cell(const cell_ctx *f, msyn_atlas_cell *c)
 static void optimize(cell_ctx *f, int nx, double *x, const double *lo, const double *hi,
                      const double *step0, int evals)
 {
-    double step[2 * MSYN_ST_NMAX + 1], l[2 * MSYN_ST_NMAX + 1], h[2 * MSYN_ST_NMAX + 1];
-    for (int i = 0; i < nx; i++) {
+    enum { NX = 2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1 }; // the most: the bursts'
+    double step[NX], l[NX], h[NX];
+    for (int i = 0; i < nx && i < NX; i++) {
         l[i] = lo[i], h[i] = hi[i];
         x[i] = fmin(h[i], fmax(l[i], x[i]));
         step[i] = fmin(step0[i], 0.25 * (h[i] - l[i]));
@@ -313,6 +347,64 @@ static void optimize(cell_ctx *f, int nx, double *x, const double *lo, const dou
     f->opt = NULL;
 }
 
+// A smooth shape's C(t) as bursts: per synergy its first runs at or above
+// 0.5 (up to len_max long); missing ones of length 0 at the recorded release.
+static msyn_throw_shape bursts_of(const msyn_throw_atlas *a, const msyn_throw_shape *sm,
+                                  double len_max)
+{
+    msyn_throw_shape b = {.pace = 1.0, .release = sm->release, .bursts = 1};
+    msyn_skel_throw_change c = msyn_throw_shape_change(a, sm);
+    int N = a->n_syn, nt = a->n_target;
+    for (int j = 0; j < N; j++) {
+        int k = 0;
+        double on = -1;
+        b.gain[j] = 1.0;
+        for (int i = 0; i < nt; i++) {
+            double t = a->t0 + i * a->period;
+            double v = msyn_skel_throw_change_value(a->C0, nt, N, a->t0, a->period, &c, j, t);
+            if (v >= 0.5 && on < 0)
+                on = t;
+            if ((v < 0.5 || i == nt - 1) && on >= 0) {
+                if (k < MSYN_ST_BURSTS)
+                    b.burst_on[j][k] = on, b.burst_len[j][k] = fmin(len_max, t - on), k++;
+                on = -1;
+            }
+        }
+        for (; k < MSYN_ST_BURSTS; k++)
+            b.burst_on[j][k] = a->pivot, b.burst_len[j][k] = 0.0;
+    }
+    return b;
+}
+
+// The burst fallback from seed: BOBYQA over every burst's onset and length.
+// f's best becomes the bursts' only if they land nearer than the smooth best.
+static void fit_bursts(cell_ctx *f, const msyn_throw_shape *seed)
+{
+    const msyn_throw_atlas *a = f->a;
+    const msyn_atlas_options *o = f->o;
+    int N = a->n_syn, nx = 2 * N * MSYN_ST_BURSTS;
+    double T = a->t0 + (a->n_target - 1) * a->period;
+    double x[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS], lo[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS],
+        hi[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS], step[2 * MSYN_ST_NMAX * MSYN_ST_BURSTS];
+    for (int j = 0; j < N; j++)
+        for (int b = 0; b < MSYN_ST_BURSTS; b++) {
+            int i = 2 * (j * MSYN_ST_BURSTS + b);
+            x[i] = seed->burst_on[j][b], lo[i] = a->t0, hi[i] = T, step[i] = 0.02;
+            x[i + 1] = seed->burst_len[j][b], lo[i + 1] = 0.0, hi[i + 1] = o->burst_len_max;
+            step[i + 1] = 0.02;
+        }
+    cell_ctx smooth = *f;
+    f->lo_t = fmax(a->t0 + a->dt, a->pivot - o->burst_release_window);
+    f->hi_t = fmin(T, a->pivot + o->burst_release_window);
+    f->mode = 3, f->base = *seed, f->best_cost = INFINITY, f->best_error = INFINITY;
+    optimize(f, nx, x, lo, hi, step, o->burst_evals);
+    if (!(f->best_error < smooth.best_error)) { // the smooth throw stands
+        f->best_cost = smooth.best_cost, f->best_error = smooth.best_error, f->best = smooth.best;
+        memcpy(f->best_row, smooth.best_row, sizeof f->best_row);
+        memcpy(f->best_L, smooth.best_L, sizeof f->best_L);
+    }
+}
+
 int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, double d, double h,
                               const msyn_throw_shape *start, const msyn_atlas_options *o,
                               msyn_atlas_cell *c, char *err, size_t n)
@@ -325,7 +417,8 @@ int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, dou
                   .best_error = INFINITY};
     f.lo_t = fmax(a->t0 + a->dt, a->pivot - o->release_window);
     f.hi_t = fmin(a->t0 + (a->n_target - 1) * a->period, a->pivot + o->release_window);
-    f.cap = (int)ceil((f.hi_t - a->t0) / a->dt) + 4 * s->sim.steps_per_sample + 8;
+    double burst_hi = fmin(a->t0 + (a->n_target - 1) * a->period, a->pivot + o->burst_release_window);
+    f.cap = (int)ceil((fmax(f.hi_t, burst_hi) - a->t0) / a->dt) + 4 * s->sim.steps_per_sample + 8;
     f.rows = malloc(sizeof(double) * 7 * (size_t)f.cap);
     if (!f.rows)
         return msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
@@ -337,13 +430,15 @@ int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, dou
     if (!(f.base.pace > 0))
         f.base.pace = 1.0;
     f.release_ref = start ? start->release : a->pivot;
+    int from_bursts = start && start->bursts; // continuation keeps the burst family
     // stage 1: the start's C(t) scaled as a whole (the closest to the recorded
     // one: a gain leaves the correlation 1 until the cap)
     double x[2 * MSYN_ST_NMAX + 1] = {1.0}, lo[2 * MSYN_ST_NMAX + 1] = {0.0},
            hi[2 * MSYN_ST_NMAX + 1] = {o->gain_max}, step[2 * MSYN_ST_NMAX + 1] = {0.05};
-    optimize(&f, 1, x, lo, hi, step, o->evals / 4);
+    if (!from_bursts)
+        optimize(&f, 1, x, lo, hi, step, o->evals / 4);
     // stage 2 while short of half the reach radius: every gain; stage 3: every number
-    for (f.mode = 1; f.mode <= 2 && f.best_error > 0.5 * o->reach_radius &&
+    for (f.mode = 1; !from_bursts && f.mode <= 2 && f.best_error > 0.5 * o->reach_radius &&
                      isfinite(f.best_cost) && f.rollouts < o->evals; f.mode++) {
         msyn_throw_shape b = f.best;
         f.base = b;
@@ -356,6 +451,11 @@ int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, dou
         step[2 * N] = 0.05;
         int nx = f.mode == 1 ? N : 2 * N + 1, left = o->evals - f.rollouts;
         optimize(&f, nx, x, lo, hi, step, f.mode == 1 ? left / 2 : left);
+    }
+    // the burst fallback where no smooth throw reaches
+    if (o->burst_evals > 0 && f.best_error > a->reach_radius && (from_bursts || isfinite(f.best_cost))) {
+        msyn_throw_shape seed = from_bursts ? *start : bursts_of(a, &f.best, o->burst_len_max);
+        fit_bursts(&f, &seed);
     }
     free(f.rows);
     if (!isfinite(f.best_cost))
@@ -578,9 +678,10 @@ static void build_midway(size_t i, int worker, void *ctx)
     int id = (int)i % a->nd, ih = (int)i / a->nd;
     if (!s || !c->reachable)
         return;
-    if (id + 1 < a->nd && a->cell[i + 1].reachable)
+    // between cells of one family only (the plan never blends two)
+    if (id + 1 < a->nd && a->cell[i + 1].reachable && a->cell[i + 1].bursts == c->bursts)
         c->mid_d_error = midway_error(a, s, c->d + 0.5 * a->dstep, c->h);
-    if (ih + 1 < a->nh && a->cell[i + a->nd].reachable)
+    if (ih + 1 < a->nh && a->cell[i + a->nd].reachable && a->cell[i + a->nd].bursts == c->bursts)
         c->mid_h_error = midway_error(a, s, c->d, c->h + 0.5 * a->hstep);
 }
 

@@ -15,8 +15,14 @@
 // state after every step, each step's release predicted as free flight),
 // among releases going upward or level only. A cell's fit (BOBYQA over the
 // 2N + 1 numbers) starts from its fitted neighbour (continuation along d).
-// Cells no such throw reaches within reach_radius are marked unreachable with
-// their best error (this version has no burst fallback: no cell is bursts).
+// Where no such throw reaches within reach_radius, the burst fallback: C(t)
+// made anew of two full-drive bursts per synergy (msyn_skel_throw_change's
+// bursts), BOBYQA over their onsets and lengths from the start's bursts (or
+// the smooth best's runs above 0.5), the release solved alike within a wider
+// window; the cell keeps whichever lands nearer, its family recorded
+// (shape.bursts). A cell started from a burst cell is fitted with bursts only
+// (continuation keeps the family). Cells neither family reaches are marked
+// unreachable with their best error.
 //
 // The build then throws the plan interpolated halfway between neighbouring
 // reachable cells and stores how far it lands beyond its target; the plan
@@ -25,9 +31,10 @@
 // the curvature bilinear interpolation misses, corrected to first order.
 //
 // The plan interpolates bilinearly in (d, h) over the reachable corners of the
-// grid cell holding the target (weights of unreachable corners dropped, the
+// grid cell holding the target that are of one family, the family of the
+// reachable corner weighing most (weights of the other corners dropped, the
 // rest renormalised; outside the grid or with no reachable corner, the nearest
-// reachable cell): the grid is regular and the fitted numbers vary smoothly
+// reachable cell): two families are never blended; the grid is regular and the fitted numbers vary smoothly
 // along it (continuation), so bilinear interpolation is exact at the cells,
 // continuous between them and O(1) with no search; natural-neighbour
 // interpolation gives the same weights on a regular grid at a higher cost. An
@@ -56,15 +63,23 @@
 MSYN_BEGIN_DECLS
 
 #define MSYN_ATLAS_FORMAT "msyn-throw-atlas"
-enum { MSYN_ATLAS_VERSION = 1, MSYN_ATLAS_MAX_CELLS = 10000 };
+enum { MSYN_ATLAS_VERSION = 2, MSYN_ATLAS_MAX_CELLS = 10000 };
+/// s: the ramps of a burst cell's bursts (msyn_skel_throw_change.burst_ramp)
+#define MSYN_ATLAS_BURST_RAMP 0.01
 
-/// A throw's compact numbers: c_j(t) = min(1, max(0, gain_j c0_j(pivot + (t - pivot
-/// - shift_j) / pace))), pivot the recorded release; the ball let go at release.
+/// A throw's compact numbers, of one of two families. Smooth (bursts 0):
+/// c_j(t) = min(1, max(0, gain_j c0_j(pivot + (t - pivot - shift_j) / pace))),
+/// pivot the recorded release. Bursts (bursts 1, only where no smooth throw
+/// reaches): c_j(t) = the larger of two full-drive bursts [on, on + len]
+/// (ramps MSYN_ATLAS_BURST_RAMP), as msyn_skel_throw_change's bursts; gain,
+/// shift and pace unused (1, 0, 1). Either way the ball is let go at release.
 typedef struct msyn_throw_shape {
     double gain[MSYN_ST_NMAX];
     double shift[MSYN_ST_NMAX]; ///< s
     double pace;                ///< 1: the recorded pace; < 1 faster
     double release;             ///< s: release_time (the ball leaves at the first step from it)
+    int bursts;                 ///< 1: the burst family
+    double burst_on[MSYN_ST_NMAX][MSYN_ST_BURSTS], burst_len[MSYN_ST_NMAX][MSYN_ST_BURSTS]; ///< s
 } msyn_throw_shape;
 
 /// One cell: the throw fitted for the target d ahead, h up. Positions are in
@@ -73,7 +88,7 @@ typedef struct msyn_atlas_cell {
     double d, h;                ///< m
     msyn_throw_shape shape;
     int reachable;              ///< error <= the atlas's reach_radius
-    int bursts;                 ///< 1: C(t) of bursts (never in this version)
+    int bursts;                 ///< 1: C(t) of bursts (shape.bursts): no smooth throw reached it
     double error;               ///< m: |landing distance - d| (the heading makes up the bearing)
     double landing[3];          ///< where it lands (z = h)
     double bearing;             ///< rad: the landing point's angle about up from forward
@@ -133,6 +148,14 @@ typedef struct msyn_atlas_options {
     double pace_min, pace_max;  ///< [0.6, 1.4]
     double release_window;      ///< s either side of the recorded release [0.1]
     int evals;                  ///< rollouts per cell at most [160]
+    /// The burst fallback, for a cell no smooth throw reaches within
+    /// reach_radius: BOBYQA over every burst's onset and length (in [0,
+    /// burst_len_max]) from the start's bursts (a smooth start: its C(t)'s
+    /// runs at or above 0.5), at most burst_evals rollouts [240; 0: none];
+    /// cost as the smooth one's with w_change sum ((x - start's) / burst_scale)^2.
+    int burst_evals;
+    double burst_scale, burst_len_max; ///< s [0.05, 0.8]
+    double burst_release_window; ///< s either side of the recorded release, for bursts [0.3]
     double stop_error;          ///< m: the gain-only stage stops below this error [0.003]
     int predictive_stops;       ///< 1: the character's default physics [1]
     msyn_atlas_progress progress;

@@ -30,6 +30,15 @@ static json_object *cell_json(const msyn_throw_atlas *a, const msyn_atlas_cell *
     json_object_object_add(o, "shift_s", num_array(c->shape.shift, a->n_syn));
     json_object_object_add(o, "pace", json_object_new_double(c->shape.pace));
     json_object_object_add(o, "release_time_s", json_object_new_double(c->shape.release));
+    if (c->bursts) { // per synergy its bursts' onsets and lengths (s)
+        json_object *on = json_object_new_array(), *len = json_object_new_array();
+        for (int j = 0; j < a->n_syn; j++) {
+            json_object_array_add(on, num_array(c->shape.burst_on[j], MSYN_ST_BURSTS));
+            json_object_array_add(len, num_array(c->shape.burst_len[j], MSYN_ST_BURSTS));
+        }
+        json_object_object_add(o, "burst_on_s", on);
+        json_object_object_add(o, "burst_len_s", len);
+    }
     json_object_object_add(o, "landing", num_array(c->landing, 3));
     json_object_object_add(o, "bearing_rad", json_object_new_double(c->bearing));
     json_object_object_add(o, "release_pos", num_array(c->release_pos, 3));
@@ -156,6 +165,28 @@ static void string(reader *r, json_object *o, const char *key, char *out, size_t
         snprintf(out, cap, "%s", json_object_get_string(v));
 }
 
+// A burst cell's per-synergy arrays (n_syn x MSYN_ST_BURSTS, lengths >= 0).
+static void read_bursts(reader *r, json_object *o, const char *where, const char *key, int n_syn,
+                        double out[][MSYN_ST_BURSTS], int lengths)
+{
+    json_object *v = field(r, o, where, key, json_type_array);
+    if (v && (int)json_object_array_length(v) != n_syn)
+        r->rc = msyn_fail(r->err, r->n, MSYN_EINVAL, "%s: %s%s has %d entries, not %d synergies",
+                          r->path, where, key, (int)json_object_array_length(v), n_syn);
+    for (int j = 0; v && !r->rc && j < n_syn; j++) {
+        char w[80];
+        snprintf(w, sizeof w, "%s%s[%d]", where, key, j);
+        json_object *holder = json_object_new_object(); // the entry under a name to reuse array()
+        json_object_object_add(holder, "", json_object_get(json_object_array_get_idx(v, (size_t)j)));
+        array(r, holder, w, "", out[j], MSYN_ST_BURSTS);
+        json_object_put(holder);
+        for (int b = 0; lengths && !r->rc && b < MSYN_ST_BURSTS; b++)
+            if (out[j][b] < 0)
+                r->rc = msyn_fail(r->err, r->n, MSYN_EINVAL, "%s: %s[%d] %g must be >= 0", r->path,
+                                  w, b, out[j][b]);
+    }
+}
+
 static void read_cell(reader *r, json_object *o, const msyn_throw_atlas *a, int i,
                       msyn_atlas_cell *c)
 {
@@ -172,6 +203,11 @@ static void read_cell(reader *r, json_object *o, const msyn_throw_atlas *a, int 
     array(r, o, where, "shift_s", c->shape.shift, a->n_syn);
     c->shape.pace = number(r, o, where, "pace");
     c->shape.release = number(r, o, where, "release_time_s");
+    c->shape.bursts = c->bursts;
+    if (c->bursts) {
+        read_bursts(r, o, where, "burst_on_s", a->n_syn, c->shape.burst_on, 0);
+        read_bursts(r, o, where, "burst_len_s", a->n_syn, c->shape.burst_len, 1);
+    }
     array(r, o, where, "landing", c->landing, 3);
     c->bearing = number(r, o, where, "bearing_rad");
     array(r, o, where, "release_pos", c->release_pos, 3);
@@ -200,8 +236,8 @@ static void read_header(reader *r, json_object *root, msyn_throw_atlas *a)
                           format, MSYN_ATLAS_FORMAT);
     int version = integer(r, root, "", "version");
     if (!r->rc && version != MSYN_ATLAS_VERSION)
-        r->rc = msyn_fail(r->err, r->n, MSYN_EINVAL, "%s: version %d, this library reads version %d",
-                          r->path, version, MSYN_ATLAS_VERSION);
+        r->rc = msyn_fail(r->err, r->n, MSYN_EINVAL, "%s: version %d, this library reads version %d "
+                          "(rebuild it with msyn atlas)", r->path, version, MSYN_ATLAS_VERSION);
     string(r, root, "model_fingerprint", a->model_fp, sizeof a->model_fp);
     string(r, root, "synergy_fingerprint", a->synergy_fp, sizeof a->synergy_fp);
     json_object *g = field(r, root, "", "grid", json_type_object);

@@ -17,6 +17,7 @@ msyn_plan_options msyn_default_plan_options(void)
 // Accumulates a weighted average of cells.
 typedef struct blend {
     double w, gain[MSYN_ST_NMAX], shift[MSYN_ST_NMAX], pace, release, bx, by, err;
+    double on[MSYN_ST_NMAX][MSYN_ST_BURSTS], len[MSYN_ST_NMAX][MSYN_ST_BURSTS];
 } blend;
 
 static void blend_add(blend *b, const msyn_throw_atlas *a, const msyn_atlas_cell *c, double w)
@@ -24,6 +25,9 @@ static void blend_add(blend *b, const msyn_throw_atlas *a, const msyn_atlas_cell
     b->w += w;
     for (int j = 0; j < a->n_syn; j++)
         b->gain[j] += w * c->shape.gain[j], b->shift[j] += w * c->shape.shift[j];
+    for (int j = 0; j < a->n_syn; j++)
+        for (int k = 0; k < MSYN_ST_BURSTS; k++)
+            b->on[j][k] += w * c->shape.burst_on[j][k], b->len[j][k] += w * c->shape.burst_len[j][k];
     b->pace += w * c->shape.pace, b->release += w * c->shape.release;
     b->bx += w * cos(c->bearing), b->by += w * sin(c->bearing);
     b->err += w * (hypot(c->landing[0], c->landing[1]) - c->d);
@@ -39,23 +43,27 @@ int msyn_throw_atlas_interpolate_raw(const msyn_throw_atlas *a, double d, double
     const double eps = 1e-9;
     int in_grid = fd >= -eps && fd <= a->nd - 1 + eps && fh >= -eps && fh <= a->nh - 1 + eps;
     blend b = {0};
-    int all = 1;
+    int all = 1, family = 0;
     if (in_grid) {
         fd = fmin(fmax(fd, 0.0), a->nd - 1), fh = fmin(fmax(fh, 0.0), a->nh - 1);
         int i0 = a->nd > 1 ? (int)fmin(floor(fd), a->nd - 2) : 0;
         int k0 = a->nh > 1 ? (int)fmin(floor(fh), a->nh - 2) : 0;
-        double u = fd - i0, v = fh - k0;
-        for (int dk = 0; dk <= (a->nh > 1); dk++)
-            for (int di = 0; di <= (a->nd > 1); di++) {
-                double w = (di ? u : 1 - u) * (dk ? v : 1 - v);
-                if (!(w > 0))
-                    continue;
-                const msyn_atlas_cell *c = &a->cell[(k0 + dk) * a->nd + i0 + di];
-                if (c->reachable)
-                    blend_add(&b, a, c, w);
-                else
-                    all = 0;
-            }
+        double u = fd - i0, v = fh - k0, wmax = 0;
+        // one family only: the family of the reachable corner of largest weight
+        for (int pass = 0; pass < 2; pass++)
+            for (int dk = 0; dk <= (a->nh > 1); dk++)
+                for (int di = 0; di <= (a->nd > 1); di++) {
+                    double w = (di ? u : 1 - u) * (dk ? v : 1 - v);
+                    if (!(w > 0))
+                        continue;
+                    const msyn_atlas_cell *c = &a->cell[(k0 + dk) * a->nd + i0 + di];
+                    if (pass == 0 && c->reachable && w > wmax)
+                        wmax = w, family = c->bursts;
+                    else if (pass == 1 && c->reachable && c->bursts == family)
+                        blend_add(&b, a, c, w);
+                    else if (pass == 1)
+                        all = 0;
+                }
     }
     if (!(b.w > 0)) { // the nearest reachable cell
         double best = INFINITY;
@@ -70,12 +78,16 @@ int msyn_throw_atlas_interpolate_raw(const msyn_throw_atlas *a, double d, double
             return MSYN_EINVAL;
         memset(&b, 0, sizeof b);
         blend_add(&b, a, near, 1.0);
-        in_grid = 0;
+        in_grid = 0, family = near->bursts;
     }
     memset(sh, 0, sizeof *sh);
     for (int j = 0; j < a->n_syn; j++)
         sh->gain[j] = b.gain[j] / b.w, sh->shift[j] = b.shift[j] / b.w;
     sh->pace = b.pace / b.w, sh->release = b.release / b.w;
+    sh->bursts = family;
+    for (int j = 0; family && j < a->n_syn; j++)
+        for (int k = 0; k < MSYN_ST_BURSTS; k++)
+            sh->burst_on[j][k] = b.on[j][k] / b.w, sh->burst_len[j][k] = b.len[j][k] / b.w;
     *bearing = atan2(b.by, b.bx);
     *dist_error = b.err / b.w;
     *reachable = in_grid && all;

@@ -53,6 +53,17 @@ static void synthetic(msyn_throw_atlas *a)
         }
 }
 
+// Cell (4 m, 1 m) of the burst family: burst b of synergy j at 1 + 0.1 j + 0.3 b
+// s, 0.25 + 0.05 b long.
+static void burst_corner(msyn_throw_atlas *a)
+{
+    msyn_atlas_cell *c = &a->cell[5];
+    c->bursts = c->shape.bursts = 1;
+    for (int j = 0; j < 2; j++)
+        for (int b = 0; b < MSYN_ST_BURSTS; b++)
+            c->shape.burst_on[j][b] = 1 + 0.1 * j + 0.3 * b, c->shape.burst_len[j][b] = 0.25 + 0.05 * b;
+}
+
 static void interpolation_hand_points(void **st)
 {
     (void)st;
@@ -88,6 +99,24 @@ static void interpolation_hand_points(void **st)
     assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), 0);
     delta += 4 * 0.25 * 0.75 * (0.5 * 0.2 + 0.5 * 0.0);
     assert_true(fabs(sh.gain[0] - (2.5 - delta + 2.5)) < 1e-12);
+    // families never mixed: (4, 1) of bursts; at (3.75, 0.75) it weighs most
+    // (0.5625), so the plan is its bursts alone; at (3.25, 0.75) (3, 1) weighs
+    // most: the smooth corners (3,0) 0.1875, (4,0) 0.0625, (3,1) 0.5625 renormalised
+    a.cell[0].mid_d_error = a.cell[3].mid_d_error = a.cell[0].mid_h_error = 0;
+    burst_corner(&a);
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 3.75, 0.75, &sh, &psi, &e, &reach), 0);
+    assert_true(sh.bursts && reach == 0);
+    assert_memory_equal(sh.burst_on, a.cell[5].shape.burst_on, sizeof sh.burst_on);
+    assert_memory_equal(sh.burst_len, a.cell[5].shape.burst_len, sizeof sh.burst_len);
+    assert_int_equal(msyn_throw_atlas_interpolate(&a, 3.25, 0.75, &sh, &psi, &e, &reach), 0);
+    assert_true(!sh.bursts && reach == 0);
+    assert_true(fabs(sh.gain[0] - (0.1875 * 3 + 0.0625 * 4 + 0.5625 * 13) / 0.8125) < 1e-12);
+    // a burst plan's C(t): full drive inside a burst (its ramps 10 ms), 0 outside
+    msyn_planned_throw p = {.shape = a.cell[5].shape};
+    double C[8];
+    msyn_throw_plan_coeffs(&a, &p, C); // samples at 0, 0.5, 1, 1.5 s
+    assert_true(C[0] == 0 && C[2] == 0 && C[4] == 0.5 && C[5] == 0); // c0 at 1 s: the ramp's middle
+    assert_true(C[6] == 1 && C[7] == 1); // 1.5 s: inside both second bursts (1.3-1.6, 1.4-1.7 s)
     for (int i = 0; i < 6; i++)
         a.cell[i].reachable = 0;
     assert_int_equal(msyn_throw_atlas_interpolate(&a, 2.5, 0.25, &sh, &psi, &e, &reach), MSYN_EINVAL);
@@ -181,6 +210,7 @@ static void json_round_trip_and_refusals(void **st)
     msyn_throw_atlas a, b;
     synthetic(&a);
     a.cell[4].reachable = 0, a.cell[4].error = 0.25;
+    burst_corner(&a);
     char path[300], bad[300], err[512];
     snprintf(path, sizeof path, "%s/atlas.json", test_dir);
     snprintf(bad, sizeof bad, "%s/bad.json", test_dir);
@@ -200,8 +230,12 @@ static void json_round_trip_and_refusals(void **st)
         assert_true(x->bearing == y->bearing && x->correlation == y->correlation);
     }
     msyn_throw_atlas_free(&b);
-    rewrite(path, bad, "\"version\": 1", "\"version\": 2", 0);
-    refused(bad, "version");
+    rewrite(path, bad, "\"version\": 2", "\"version\": 1", 0);
+    refused(bad, "version 1");
+    rewrite(path, bad, "\n          0.25,\n", "\n          -0.25,\n", 0); // cell 5's first length
+    refused(bad, "cells[5].burst_len_s[0][0]");
+    rewrite(path, bad, "\"burst_on_s\"", "\"burst_onset\"", 0);
+    refused(bad, "cells[5].burst_on_s is missing");
     rewrite(path, bad, "msyn-throw-atlas", "msyn-other", 0);
     refused(bad, "format");
     rewrite(path, bad, "\"landing_error_m\": 0.25", "\"landing_error_m\": NaN", 0);
@@ -305,7 +339,7 @@ static void atlas_any_threads(void **st)
     (void)st;
     char err[512];
     msyn_atlas_options o = msyn_default_atlas_options();
-    o.d0 = 2.5, o.d1 = 4.0, o.h0 = 0.0, o.h1 = 0.5, o.evals = 40;
+    o.d0 = 2.5, o.d1 = 4.0, o.h0 = 0.0, o.h1 = 0.5, o.evals = 40, o.burst_evals = 40;
     msyn_throw_atlas a[3];
     for (int t = 0; t < 3; t++) {
         o.threads = t + 1;
@@ -346,9 +380,9 @@ static void command_line(void **st)
     snprintf(path, sizeof path, "%s/other.json", test_dir);
     snprintf(bad, sizeof bad, "%s/v2.json", test_dir);
     assert_int_equal(msyn_throw_atlas_write(path, &a, err, sizeof err), 0);
-    rewrite(path, bad, "\"version\": 1", "\"version\": 2", 0);
+    rewrite(path, bad, "\"version\": 2", "\"version\": 1", 0);
     assert_int_equal(test_cli_run("throw --atlas $D/v2.json --target 3,0,0 --out $D/t"), 2);
-    assert_true(test_cli_stderr_has("v2.json: version 2"));
+    assert_true(test_cli_stderr_has("v2.json: version 1, this library reads version 2"));
     assert_int_equal(test_cli_run("throw --atlas $D/other.json --target 3,0,0 --out $D/t"), 2);
     assert_true(test_cli_stderr_has("other.json: model_fingerprint"));
     assert_int_equal(test_cli_run("atlas --plot $D/v2.json"), 2);
@@ -369,6 +403,29 @@ static void command_line(void **st)
         assert_non_null(strstr(buf, fields[i]));
     assert_non_null(strstr(buf, "\"reachable\": false")); // the 20 m target
     assert_int_equal(test_cli_run("atlas --plot $D/other.json --out $D/other.png"), 0);
+    // a task-space goal and frames of every throw
+    assert_int_equal(test_cli_run("throw --release 5,30 --release 6 --out $D/g"), 2);
+    assert_int_equal(test_cli_run("throw --release 5,30 --target-distance 3 --out $D/g"), 2);
+    assert_int_equal(test_cli_run("throw --target 3,0,0 --release 5.5,25 --frames --out $D/g"), 0);
+    snprintf(rep, sizeof rep, "%s/g/report.json", test_dir);
+    json_object *r = json_object_from_file(rep), *arr, *g, *v;
+    assert_non_null(r);
+    assert_true(json_object_object_get_ex(r, "targets", &arr) && json_object_array_length(arr) == 2);
+    g = json_object_array_get_idx(arr, 1);
+    assert_true(json_object_object_get_ex(g, "release_goal", &v));
+    assert_true(json_object_object_get_ex(v, "speed_mps", &v) && json_object_get_double(v) == 5.5);
+    assert_true(json_object_object_get_ex(g, "goal_cell", &v));
+    assert_true(json_object_object_get_ex(g, "landing_error_m", &v));
+    assert_false(json_object_object_get_ex(json_object_array_get_idx(arr, 0), "release_goal", &v));
+    json_object_put(r);
+    const char *files[] = {"g/strip.png", "g/throw.gif", "g/frames/frame_000.png", "g/strip_2.png",
+                           "g/throw_2.gif", "g/frames_2/frame_000.png"};
+    for (size_t i = 0; i < sizeof files / sizeof *files; i++) {
+        snprintf(rep, sizeof rep, "%s/%s", test_dir, files[i]);
+        f = fopen(rep, "rb");
+        assert_non_null(f);
+        fclose(f);
+    }
     msyn_throw_atlas_free(&a);
 }
 
