@@ -29,8 +29,9 @@ static void help(FILE *fp)
             "                  [--recorded T.csv] [--kinematics K.csv]] [--target-distance D[,D...]]\n"
             "                  [--release-time S] [--restitution E] [--friction MU]\n"
             "                  [--report FILE.json] [--frames] [--glb FILE.glb] --out DIR\n"
-            "       msyn throw [--atlas ATLAS.json] --target x,y,z [--target ...] [--refine-ms MS]\n"
-            "                  [--threads N] [model options as above] [--report FILE.json] --out DIR\n\n"
+            "       msyn throw [--atlas ATLAS.json] --target x,y,z [--target ...]\n"
+            "                  [--release SPEED,ANGLE_DEG ...] [--refine-ms MS] [--threads N] [--frames]\n"
+            "                  [model options as above] [--report FILE.json] --out DIR\n\n"
             "A recorded throw on the skeleton with a size-5 football (0.43 kg, r 0.11 m) in the\n"
             "right hand, released at peak hand speed along the throw direction; free flight,\n"
             "ground and target contacts through ODE. The other DOF follow the recorded motion.\n"
@@ -57,14 +58,22 @@ static void help(FILE *fp)
             "  --report FILE.json   the ball report (default DIR/report.json)\n"
             "  --frames             pictures (cairo, side view) of the first target's throw (or the\n"
             "                       recorded one): DIR/frames/frame_NNN.png every 20 ms, DIR/strip.png,\n"
-            "                       DIR/throw.gif (the frames animated, looping)\n"
-            "  --glb FILE.glb       also the first throw as glTF 2.0 (as `msyn export DIR --glb`)\n"
+            "                       DIR/throw.gif (the frames animated, looping); with --target or\n"
+            "                       --release, of every target's planned throw (in the thrower's\n"
+            "                       frame), the K-th's (K >= 2) as DIR/frames_K, strip_K.png, throw_K.gif\n"
+            "  --glb FILE.glb       also the first throw as glTF 2.0 (as `msyn export DIR --glb`)\n");
+    fprintf(fp, // ISO C's 4095-character limit on one string
             "  --target x,y,z       a target point (m; the thrower stands at the origin, z up): the\n"
             "                       throw planned from the atlas (interpolated, no simulation),\n"
             "                       the character turned to face it, then thrown by a character\n"
             "                       in a world with a platform at the target's height; the report\n"
             "                       has per target landing_error_m, predicted_landing, plan_us,\n"
             "                       refine_ms, rollouts, reachable\n"
+            "  --release S,A        a task-space goal instead of a point: release speed S m/s and\n"
+            "                       angle A degrees above horizontal; the reachable atlas cell\n"
+            "                       whose release is nearest (in (dS / 1 m/s)^2 + (dA / 10 deg)^2)\n"
+            "                       is planned and thrown at its (d, 0, h) like a --target, after\n"
+            "                       the --target ones; the report adds release_goal and goal_cell\n"
             "  --atlas ATLAS.json   the atlas (msyn atlas; default the bundled throw_atlas.json)\n"
             "  --refine-ms MS       refine each plan with rollouts within MS ms (default 0: none)\n"
             "  --threads N          --target throws at once (default: the number of cores); the\n"
@@ -272,6 +281,7 @@ static int parse_options(throw_run *r, int argc, char **argv)
         {"glb", required_argument, 0, 'G'},
         {"atlas", required_argument, 0, 'A'},        {"target", required_argument, 0, 'X'},
         {"refine-ms", required_argument, 0, 'M'},    {"threads", required_argument, 0, 'j'},
+        {"release", required_argument, 0, 'S'},
         {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
@@ -290,6 +300,7 @@ static int parse_options(throw_run *r, int argc, char **argv)
         case 'f': bad = msyn_cli_double("throw", "friction", optarg, &r->friction); break;
         case 'A': r->points.atlas = optarg; break;
         case 'X': bad = msyn_atlas_run_add_target(&r->points, optarg); break;
+        case 'S': bad = msyn_atlas_run_add_goal(&r->points, optarg); break;
         case 'M': bad = msyn_cli_double("throw", "refine-ms", optarg, &r->points.refine_ms); break;
         case 'j': bad = msyn_cli_int("throw", "threads", optarg, 1, 1024, &r->threads); break;
         case 'R': r->report = optarg; break;
@@ -312,6 +323,7 @@ static int parse_options(throw_run *r, int argc, char **argv)
 static int check_options(throw_run *r)
 {
     const char *msg = NULL;
+    int points = r->points.n_targets + r->points.n_goals;
     r->given = !!r->source.synergies + !!r->source.coeffs + !!r->source.params;
     if (r->given && r->given < 3)
         msg = "--synergies, --coeffs and --params go together";
@@ -319,10 +331,10 @@ static int check_options(throw_run *r)
         msg = "give --from-twin or --synergies/--coeffs/--params, not both";
     else if (!(r->restitution >= 0 && r->restitution <= 1) || !(r->friction >= 0))
         msg = "--restitution must be in [0, 1], --friction >= 0";
-    else if (r->points.n_targets && (r->nt || r->release >= 0 || r->frames))
-        msg = "--target goes without --target-distance, --release-time and --frames";
-    else if ((r->points.atlas || r->points.refine_ms || r->threads) && !r->points.n_targets)
-        msg = "--atlas, --refine-ms and --threads go with --target";
+    else if (points && (r->nt || r->release >= 0))
+        msg = "--target and --release go without --target-distance and --release-time";
+    else if ((r->points.atlas || r->points.refine_ms || r->threads) && !points)
+        msg = "--atlas, --refine-ms and --threads go with --target or --release";
     else if (!(r->points.refine_ms >= 0 && r->points.refine_ms <= 60000))
         msg = "--refine-ms must be in [0, 60000]";
     else if (r->nt && r->release >= 0)
@@ -539,8 +551,8 @@ static int throw_main(throw_run *r, int argc, char **argv)
         return status;
     if ((status = check_options(r)) || (status = prepare(r)))
         return status;
-    if (r->points.n_targets) { // target points, planned from an atlas
-        r->points.out = r->out, r->points.report = r->report;
+    if (r->points.n_targets || r->points.n_goals) { // target points, planned from an atlas
+        r->points.out = r->out, r->points.report = r->report, r->points.frames = r->frames;
         r->points.threads = (int)r->threads, r->points.make = make_throw, r->points.make_ctx = r;
         if ((status = msyn_cli_bundled("throw", &r->points.atlas, "throw_atlas.json", r->atlas,
                                        sizeof r->atlas)))

@@ -4,6 +4,7 @@
 #include "json_file.h"
 #include "pool.h"
 #include "throw_atlas.h"
+#include "throw_frames.h"
 
 #include <json.h>
 #include <math.h>
@@ -15,7 +16,7 @@ int msyn_atlas_run_add_target(msyn_atlas_run *r, const char *text)
 {
     double *t = r->target[r->n_targets];
     char tail;
-    if (r->n_targets == MSYN_ATLAS_RUN_MAX_TARGETS ||
+    if (r->n_targets + r->n_goals >= MSYN_ATLAS_RUN_MAX_TARGETS ||
         sscanf(text, "%lf,%lf,%lf%c", &t[0], &t[1], &t[2], &tail) != 3 || !isfinite(t[0]) ||
         !isfinite(t[1]) || !isfinite(t[2]) || fabs(t[0]) > 1e3 || fabs(t[1]) > 1e3 ||
         fabs(t[2]) > 1e3) {
@@ -24,6 +25,22 @@ int msyn_atlas_run_add_target(msyn_atlas_run *r, const char *text)
         return MSYN_EXIT_BAD_INPUT;
     }
     r->n_targets++;
+    return 0;
+}
+
+int msyn_atlas_run_add_goal(msyn_atlas_run *r, const char *text)
+{
+    double *g = r->goal[r->n_goals];
+    char tail;
+    if (r->n_goals + r->n_targets >= MSYN_ATLAS_RUN_MAX_TARGETS ||
+        sscanf(text, "%lf,%lf%c", &g[0], &g[1], &tail) != 2 || !(g[0] > 0 && g[0] <= 100) ||
+        !(g[1] >= -90 && g[1] <= 90)) {
+        fprintf(stderr, "msyn throw: --release %s: want SPEED,ANGLE_DEG (speed in (0, 100] m/s, "
+                "angle in [-90, 90] degrees above horizontal), at most %d targets and goals\n",
+                text, MSYN_ATLAS_RUN_MAX_TARGETS);
+        return MSYN_EXIT_BAD_INPUT;
+    }
+    r->n_goals++;
     return 0;
 }
 
@@ -53,6 +70,62 @@ static json_object *target_json(const double *T, const msyn_planned_throw *p, co
     json_object_object_add(o, "release_time_s", json_object_new_double(p->shape.release));
     json_object_object_add(o, "hit", json_object_new_boolean(e <= 0.1));
     return o;
+}
+
+// A release goal's report entry: the target's, with the goal and the cell it picked.
+static json_object *goal_json(const double *goal, const msyn_atlas_cell *c, json_object *o)
+{
+    json_object *g = json_object_new_object(), *k = json_object_new_object();
+    json_object_object_add(g, "speed_mps", json_object_new_double(goal[0]));
+    json_object_object_add(g, "angle_deg", json_object_new_double(goal[1]));
+    json_object_object_add(o, "release_goal", g);
+    json_object_object_add(k, "d", json_object_new_double(c->d));
+    json_object_object_add(k, "h", json_object_new_double(c->h));
+    json_object_object_add(k, "release_speed_mps", json_object_new_double(c->release_speed));
+    json_object_object_add(k, "release_angle_deg", json_object_new_double(c->release_angle_deg));
+    json_object_object_add(k, "bursts", json_object_new_boolean(c->bursts));
+    json_object_object_add(o, "goal_cell", k);
+    return o;
+}
+
+// --frames: target i's planned throw again on s (its own frame: the side view
+// along the throw, the mat at the plan's d), captured as msyn throw --frames
+// does: DIR/frames, DIR/strip.png, DIR/throw.gif for the first target, with
+// _K (K = i + 1) for the others. 0 or a code with a message.
+static int write_frames(const msyn_atlas_run *r, const msyn_throw_atlas *a, msyn_skel_throw *s,
+                        int i, const msyn_planned_throw *p, char *err, size_t n)
+{
+    msyn_frames *fr = calloc(1, sizeof *fr);
+    msyn_skel_throw_result *again = malloc(sizeof *again);
+    int rc = fr && again ? 0 : msyn_fail(err, n, MSYN_ENOMEM, "out of memory");
+    char k[16] = "", name[64], fdir[4096], path[4096], gpath[4096], title[160];
+    if (i > 0)
+        snprintf(k, sizeof k, "_%d", i + 1);
+    if (!rc) {
+        msyn_skel_throw_change c = msyn_throw_shape_change(a, &p->shape);
+        int stops = s->sk->predictive_stops;
+        s->sk->predictive_stops = a->predictive_stops; // the atlas's physics
+        fr->t_from = 0.5, s->on_sample = msyn_frames_capture, s->sample_ctx = fr;
+        rc = msyn_skel_throw_eval(s, &c, p->shape.release, p->d, again);
+        s->on_sample = NULL, s->sample_ctx = NULL, s->sk->predictive_stops = stops;
+        if (rc)
+            rc = msyn_fail(err, n, rc, "the throw for the frames of target %d failed", i + 1);
+    }
+    snprintf(title, sizeof title, "target %d: d %.2f m, h %.2f m (%s C(t)), planned", i + 1, p->d,
+             p->h, p->shape.bursts ? "burst" : "smooth");
+    snprintf(name, sizeof name, "frames%s", k);
+    msyn_cli_path(fdir, sizeof fdir, r->out, name);
+    if (!rc && msyn_cli_mkdir("throw", fdir))
+        rc = msyn_fail(err, n, MSYN_EIO, "cannot create %s", fdir);
+    if (!rc) {
+        char strip[64], gif[64];
+        snprintf(strip, sizeof strip, "strip%s.png", k);
+        snprintf(gif, sizeof gif, "throw%s.gif", k);
+        rc = msyn_frames_write(fr, fdir, 2, msyn_cli_path(path, sizeof path, r->out, strip),
+                               msyn_cli_path(gpath, sizeof gpath, r->out, gif), title, err, n);
+    }
+    free(fr), free(again);
+    return rc;
 }
 
 // One target's outcome.
@@ -129,7 +202,7 @@ static void print_target(const double *T, const target_out *o)
 // Every target on a pool of r->threads, then, in target order, the lines and
 // report entries; 0 or a code with a message (the first target that failed).
 static int run_targets(const msyn_atlas_run *r, const msyn_throw_atlas *a, msyn_skel_throw *s,
-                       json_object *arr, int *hits, char *err, size_t n)
+                       const int *goal_cell, json_object *arr, int *hits, char *err, size_t n)
 {
     msyn_pool *pool = msyn_pool_create(r->make || r->refine_ms <= 0 ? r->threads : 1, err, n);
     if (!pool)
@@ -148,10 +221,20 @@ static int run_targets(const msyn_atlas_run *r, const msyn_throw_atlas *a, msyn_
             snprintf(err, n, "%s", o->err);
             break;
         }
+        int g = i - (r->n_targets - r->n_goals); // release goals come after the targets
+        if (g >= 0)
+            printf("release goal %.2f m/s, %.1f deg: nearest cell's release %.2f m/s, %.1f deg; ",
+                   r->goal[g][0], r->goal[g][1], a->cell[goal_cell[g]].release_speed,
+                   a->cell[goal_cell[g]].release_angle_deg);
         print_target(r->target[i], o);
         *hits += o->e <= 0.1;
-        json_object_array_add(arr, target_json(r->target[i], &o->p, o->L, o->e));
+        json_object *e = target_json(r->target[i], &o->p, o->L, o->e);
+        json_object_array_add(arr, g >= 0 ? goal_json(r->goal[g], &a->cell[goal_cell[g]], e) : e);
     }
+    if (!rc && r->frames && msyn_cli_mkdir("throw", r->out))
+        rc = MSYN_EIO, snprintf(err, n, "cannot create %s", r->out);
+    for (int i = 0; !rc && r->frames && i < r->n_targets; i++)
+        rc = write_frames(r, a, s, i, &t.out[i].p, err, n);
     for (int w = 0; t.own && w < T; w++)
         if (t.own[w]) {
             msyn_skel_throw_free(t.own[w]);
@@ -161,20 +244,40 @@ static int run_targets(const msyn_atlas_run *r, const msyn_throw_atlas *a, msyn_
     return rc;
 }
 
+// The release goals as targets after r's own: each the reachable cell
+// nearest it, at (d, 0, h) (the thrower at the origin, z up); 0 or MSYN_EINVAL.
+static int add_goals(msyn_atlas_run *all, const msyn_throw_atlas *a, int *goal_cell, char *err,
+                     size_t n)
+{
+    for (int g = 0; g < all->n_goals; g++) {
+        double d, h;
+        if (msyn_throw_atlas_release_goal(a, all->goal[g][0], all->goal[g][1], &d, &h, &goal_cell[g]))
+            return msyn_fail(err, n, MSYN_EINVAL, "%s: no reachable cell for --release %g,%g",
+                             all->atlas, all->goal[g][0], all->goal[g][1]);
+        double *T = all->target[all->n_targets++];
+        T[0] = d, T[1] = 0.0, T[2] = h;
+    }
+    return 0;
+}
+
 int msyn_atlas_run_targets(const msyn_atlas_run *r, msyn_skel_throw *s)
 {
     char err[512], path[4096];
     msyn_throw_atlas a;
+    msyn_atlas_run all = *r;
+    int goal_cell[MSYN_ATLAS_RUN_MAX_TARGETS];
     int rc = msyn_throw_atlas_read(r->atlas, &a, err, sizeof err);
-    if (!rc && (rc = msyn_throw_atlas_check(&a, s, r->atlas, err, sizeof err)))
+    if (!rc && ((rc = msyn_throw_atlas_check(&a, s, r->atlas, err, sizeof err)) ||
+                (rc = add_goals(&all, &a, goal_cell, err, sizeof err))))
         msyn_throw_atlas_free(&a);
     if (rc) {
         fprintf(stderr, "msyn throw: %s\n", err);
         return rc == MSYN_ENOMEM ? MSYN_EXIT_INTERNAL : MSYN_EXIT_BAD_INPUT;
     }
+    r = &all;
     json_object *o = json_object_new_object(), *arr = json_object_new_array();
     int hits = 0;
-    rc = run_targets(r, &a, s, arr, &hits, err, sizeof err);
+    rc = run_targets(r, &a, s, goal_cell, arr, &hits, err, sizeof err);
     json_object_object_add(o, "atlas", json_object_new_string(r->atlas));
     json_object_object_add(o, "targets", arr);
     json_object_object_add(o, "targets_hit", json_object_new_int(hits));
