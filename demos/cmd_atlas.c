@@ -18,6 +18,7 @@ static void help(FILE *fp)
             "usage: msyn atlas --out ATLAS.json [--distances A:B:S] [--heights A:B:S]\n"
             "                  [--from-twin | --synergies W.csv --coeffs C.csv --params P.json\n"
             "                   [--recorded T.csv] [--kinematics K.csv]] [--threads N]\n"
+            "                  [--global-bursts EVALS]\n"
             "       msyn atlas --plot ATLAS.json [--out PLOT.png]\n\n"
             "Fit a throw to every target of a grid (distance d from the thrower's feet,\n"
             "height h above them): each synergy's recorded C(t) scaled and shifted, the\n"
@@ -26,6 +27,9 @@ static void help(FILE *fp)
             "  --heights A:B:S    h grid in m (default 0:2:0.5)\n"
             "  --threads N        worker threads (default: the number of cores); the atlas is\n"
             "                     the same for any N\n"
+            "  --global-bursts EVALS  a global burst search (CRS2, at most EVALS rollouts)\n"
+            "                     where a chain of burst cells starts (default 0: local only;\n"
+            "                     reaches farther, but its cells interpolate badly)\n"
             "  --plot ATLAS.json  draw its reachable region and each cell's error (PNG,\n"
             "                     default ATLAS.json with .png for .json)\n");
 }
@@ -34,7 +38,7 @@ typedef struct atlas_run {
     msyn_atlas_options o;
     const char *out, *plot;
     int from_twin, given;
-    long threads;
+    long threads, global;
     msyn_throw_input source;
     msyn_skel_throw_def def;
     char recorded[4096], kinematics[4096];
@@ -60,7 +64,7 @@ static int parse_options(atlas_run *r, int argc, char **argv)
         {"synergies", required_argument, 0, 'W'}, {"coeffs", required_argument, 0, 'C'},
         {"params", required_argument, 0, 'P'},    {"recorded", required_argument, 0, 'Q'},
         {"kinematics", required_argument, 0, 'K'}, {"threads", required_argument, 0, 't'},
-        {"plot", required_argument, 0, 'p'},      {"help", no_argument, 0, 'h'},
+        {"plot", required_argument, 0, 'p'},      {"global-bursts", required_argument, 0, 'g'},      {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     optind = 1;
     for (int c; (c = getopt_long(argc, argv, "h", opts, NULL)) != -1;) {
@@ -77,6 +81,7 @@ static int parse_options(atlas_run *r, int argc, char **argv)
         case 'K': r->source.kinematics = optarg; break;
         case 't': bad = msyn_cli_int("atlas", "threads", optarg, 1, 64, &r->threads); break;
         case 'p': r->plot = optarg; break;
+        case 'g': bad = msyn_cli_int("atlas", "global-bursts", optarg, 0, 1000000, &r->global); break;
         case 'h': help(stdout); return MSYN_EXIT_OK;
         default: help(stderr); return MSYN_EXIT_BAD_INPUT;
         }
@@ -95,6 +100,7 @@ static int parse_options(atlas_run *r, int argc, char **argv)
         return MSYN_EXIT_BAD_INPUT;
     }
     r->o.threads = (int)r->threads;
+    r->o.burst_global_evals = (int)r->global;
     return -1;
 }
 
@@ -132,10 +138,13 @@ static void print_summary(const msyn_throw_atlas *a)
             double t = sec[k];
             sec[k] = sec[k - 1], sec[k - 1] = t;
         }
-    printf("\natlas: %d x %d cells, %d reachable (within %.0f cm); over them median C(t) "
-           "correlation %.3f, lowest release angle %.1f deg; built in %.1f s, median cell fit "
-           "%.2f s\n", a->nd, a->nh, reach, 100 * a->reach_radius, corr, angle, a->build_seconds,
-           m ? sec[m / 2] : 0.0);
+    int bursts = 0;
+    for (int i = 0; i < a->nd * a->nh; i++)
+        bursts += a->cell[i].reachable && a->cell[i].bursts;
+    printf("\natlas: %d x %d cells, %d reachable (within %.0f cm; %d of them of bursts); over "
+           "them median C(t) correlation %.3f, lowest release angle %.1f deg; built in %.1f s, "
+           "median cell fit %.2f s\n", a->nd, a->nh, reach, 100 * a->reach_radius, bursts, corr,
+           angle, a->build_seconds, m ? sec[m / 2] : 0.0);
     free(sec);
 }
 

@@ -27,7 +27,8 @@ msyn_atlas_options msyn_default_atlas_options(void)
         .pace_scale = 0.05, .w_gain = 0.1, .gain_spread = 0.2, .w_release = 10.0, .release_scale = 0.02, .gain_max = 3.0,
         .shift_max = 0.15, .pace_min = 0.6, .pace_max = 1.4, .release_window = 0.1, .evals = 160,
         .stop_error = 0.003, .predictive_stops = 1, .burst_evals = 240, .burst_scale = 0.05,
-        .burst_len_max = 0.8, .burst_release_window = 0.3};
+        .burst_len_max = 0.8, .burst_release_window = 0.3, .burst_global_evals = 0,
+        .burst_population = 200};
     return o;
 }
 
@@ -99,7 +100,8 @@ int msyn_throw_atlas_init(msyn_throw_atlas *a, const msyn_skel_throw *s,
         !(o->pace_min > 0) || !(o->pace_max >= o->pace_min) || !(o->gain_max > 0) ||
         !(o->shift_max >= 0) || !(o->release_window > 0) || !(o->shift_scale > 0) ||
         !(o->pace_scale > 0) || !(o->release_scale > 0) || !(o->burst_evals >= 0) ||
-        !(o->burst_scale > 0) || !(o->burst_len_max > 0) || !(o->burst_release_window > 0))
+        !(o->burst_scale > 0) || !(o->burst_len_max > 0) || !(o->burst_release_window > 0) ||
+        !(o->burst_global_evals >= 0) || !(o->burst_population > 0))
         return msyn_fail(err, n, MSYN_EINVAL, "atlas options: reach_radius, landing_scale, evals, "
                          "gain_max, release_window, burst_len_max and the scales must be > 0, "
                          "burst_evals >= 0, 0 < pace_min <= pace_max");
@@ -319,9 +321,10 @@ static void fill_cell(const cell_ctx *f, msyn_atlas_cell *c)
     c->rollouts = f->rollouts;
 }
 
-// One BOBYQA run over f's coordinates from x within [lo, hi].
-static void optimize(cell_ctx *f, int nx, double *x, const double *lo, const double *hi,
-                     const double *step0, int evals)
+// One BOBYQA run over f's coordinates from x within [lo, hi]; with
+// population > 0 a CRS2 run instead (global, seeded: the same search every run).
+static void optimize_with(cell_ctx *f, int nx, double *x, const double *lo, const double *hi,
+                          const double *step0, int evals, int population)
 {
     enum { NX = 2 * MSYN_ST_NMAX * MSYN_ST_BURSTS + 1 }; // the most: the bursts'
     double step[NX], l[NX], h[NX];
@@ -332,9 +335,13 @@ static void optimize(cell_ctx *f, int nx, double *x, const double *lo, const dou
         if (!(step[i] > 0)) // a degenerate range: a fixed coordinate
             step[i] = 0.0, l[i] = h[i] = x[i];
     }
-    f->opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nx);
+    f->opt = nlopt_create(population > 0 ? NLOPT_GN_CRS2_LM : NLOPT_LN_BOBYQA, (unsigned)nx);
     if (!f->opt)
         return;
+    if (population > 0) {
+        nlopt_srand(1); // NLopt's generator is per thread: seeded here, every run the same
+        nlopt_set_population(f->opt, (unsigned)population);
+    }
     nlopt_set_lower_bounds(f->opt, l);
     nlopt_set_upper_bounds(f->opt, h);
     nlopt_set_min_objective(f->opt, cell_cost, f);
@@ -345,6 +352,12 @@ static void optimize(cell_ctx *f, int nx, double *x, const double *lo, const dou
     nlopt_optimize(f->opt, x, &fx);
     nlopt_destroy(f->opt);
     f->opt = NULL;
+}
+
+static void optimize(cell_ctx *f, int nx, double *x, const double *lo, const double *hi,
+                     const double *step0, int evals)
+{
+    optimize_with(f, nx, x, lo, hi, step0, evals, 0);
 }
 
 // A smooth shape's C(t) as bursts: per synergy its first runs at or above
@@ -376,9 +389,10 @@ static msyn_throw_shape bursts_of(const msyn_throw_atlas *a, const msyn_throw_sh
     return b;
 }
 
-// The burst fallback from seed: BOBYQA over every burst's onset and length.
+// The burst fallback from seed: BOBYQA over every burst's onset and length,
+// after (global set: a seed not itself a burst cell's) a CRS2 search from it.
 // f's best becomes the bursts' only if they land nearer than the smooth best.
-static void fit_bursts(cell_ctx *f, const msyn_throw_shape *seed)
+static void fit_bursts(cell_ctx *f, const msyn_throw_shape *seed, int global)
 {
     const msyn_throw_atlas *a = f->a;
     const msyn_atlas_options *o = f->o;
@@ -397,7 +411,16 @@ static void fit_bursts(cell_ctx *f, const msyn_throw_shape *seed)
     f->lo_t = fmax(a->t0 + a->dt, a->pivot - o->burst_release_window);
     f->hi_t = fmin(T, a->pivot + o->burst_release_window);
     f->mode = 3, f->base = *seed, f->best_cost = INFINITY, f->best_error = INFINITY;
-    optimize(f, nx, x, lo, hi, step, o->burst_evals);
+    if (global && o->burst_global_evals > 0) {
+        optimize_with(f, nx, x, lo, hi, step, o->burst_global_evals, o->burst_population);
+        if (isfinite(f->best_cost)) // the local search from the global one's best
+            for (int j = 0; j < N; j++)
+                for (int b = 0; b < MSYN_ST_BURSTS; b++)
+                    x[2 * (j * MSYN_ST_BURSTS + b)] = f->best.burst_on[j][b],
+                    x[2 * (j * MSYN_ST_BURSTS + b) + 1] = f->best.burst_len[j][b];
+    }
+    if (!(f->best_error < o->stop_error))
+        optimize(f, nx, x, lo, hi, step, o->burst_evals);
     if (!(f->best_error < smooth.best_error)) { // the smooth throw stands
         f->best_cost = smooth.best_cost, f->best_error = smooth.best_error, f->best = smooth.best;
         memcpy(f->best_row, smooth.best_row, sizeof f->best_row);
@@ -453,9 +476,11 @@ int msyn_throw_atlas_fit_cell(msyn_skel_throw *s, const msyn_throw_atlas *a, dou
         optimize(&f, nx, x, lo, hi, step, f.mode == 1 ? left / 2 : left);
     }
     // the burst fallback where no smooth throw reaches
-    if (o->burst_evals > 0 && f.best_error > a->reach_radius && (from_bursts || isfinite(f.best_cost))) {
-        msyn_throw_shape seed = from_bursts ? *start : bursts_of(a, &f.best, o->burst_len_max);
-        fit_bursts(&f, &seed);
+    if (o->burst_evals > 0 && f.best_error > a->reach_radius) {
+        msyn_throw_shape seed = from_bursts ? *start
+                                : bursts_of(a, isfinite(f.best_cost) ? &f.best : &f.base,
+                                            o->burst_len_max);
+        fit_bursts(&f, &seed, !from_bursts);
     }
     free(f.rows);
     if (!isfinite(f.best_cost))

@@ -156,6 +156,12 @@ typedef struct msyn_atlas_options {
     int burst_evals;
     double burst_scale, burst_len_max; ///< s [0.05, 0.8]
     double burst_release_window; ///< s either side of the recorded release, for bursts [0.3]
+    /// A cell whose start is not a burst cell (the first of a burst chain)
+    /// first gets a global search (CRS2, seeded) of at most burst_global_evals
+    /// rollouts [0: none], population burst_population [200], from which the
+    /// local one starts. It reaches every default cell but its chains' bursts
+    /// differ too much from cell to cell to interpolate (README), so it is off.
+    int burst_global_evals, burst_population;
     double stop_error;          ///< m: the gain-only stage stops below this error [0.003]
     int predictive_stops;       ///< 1: the character's default physics [1]
     msyn_atlas_progress progress;

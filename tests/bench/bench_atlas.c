@@ -1,7 +1,7 @@
 // The throw atlas: one cell's fit (d 4 m, h 0.5 m, from the recorded throw),
 // a plan from the bundled atlas without simulation, and its refinement
 // (50 ms budget), each the median of several runs after a warm-up; and a
-// reduced atlas (d 3..6.5 m, h 0..1 m, 24 cells, 60 rollouts per cell) built
+// reduced atlas (d 3..6.5 m, h 0..1 m, 24 cells, 60 rollouts per cell, 60 per burst fallback) built
 // on 1 and 2 threads alternately, the speedup the ratio of the medians.
 #include "bench.h"
 #include "data_path.h"
@@ -63,6 +63,7 @@ static double build_seconds(int threads, unsigned long long *sum)
 {
     msyn_atlas_options o = msyn_default_atlas_options();
     o.d0 = 3.0, o.d1 = 6.5, o.h0 = 0.0, o.h1 = 1.0, o.evals = 60, o.threads = threads;
+    o.burst_evals = 60, o.burst_global_evals = 0; // bursts as cheap as the smooth fits
     msyn_throw_atlas a;
     char err[256];
     if (msyn_throw_atlas_build(make_twin, NULL, &o, &a, err, sizeof err)) {
