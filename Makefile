@@ -74,7 +74,7 @@ TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH    := $(BUILD)/bench/bench
 INSTALLED:= $(BUILD)/installed/embed $(BUILD)/installed/api_cpp $(BUILD)/installed/game
 
-.PHONY: all deps test demo bench install clean data fuzz fuzz-run valgrind test-mpi FORCE
+.PHONY: all deps test demo demo-real bench install clean data fuzz fuzz-run valgrind test-mpi FORCE
 .SECONDARY: # keep test objects between runs
 all: $(BUILD)/libmsyn.a $(BUILD)/libmsyn.so $(BUILD)/msyn
 
@@ -175,6 +175,10 @@ $(NODE_DIR)/installed: tests/browser/package.json tests/browser/package-lock.jso
 demo: $(BUILD)/msyn
 	$(BUILD)/msyn demo --out out/demo
 	$(BUILD)/msyn view out/demo --out out/demo/view.html
+
+# The pipeline on the bundled real recording (a box lift, C3D): out/demo-real.
+demo-real: $(BUILD)/msyn
+	$(BUILD)/msyn demo --real --out out/demo-real
 
 $(BENCH): $(BENCH_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/libmsyn.a $(CLI_LIB_OBJ)
 	@mkdir -p $(dir $@)
