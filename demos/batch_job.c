@@ -53,6 +53,10 @@ static int to_pipeline_job(const msyn_batch_job *b, const char *dir, msyn_job *j
     j->synergies = b->synergies, j->coeffs = b->coeffs;
     j->kinematics = b->kinematics, j->bvh = b->bvh, j->params = b->params, j->truth = b->truth;
     j->from = b->from, j->to = b->to, j->hold_arm = b->hold_arm, j->out = dir, j->quiet = 1;
+    j->emg_aligned = b->emg_aligned, j->load_mass = b->load_mass;
+    memcpy(j->load_window, b->load_window, sizeof j->load_window);
+    memcpy(j->load_bounds, b->load_bounds, sizeof j->load_bounds);
+    j->load_body = b->load_body[0] ? b->load_body : NULL;
     if (b->dt > 0)
         j->dt = b->dt;
     if (b->synergy_count > 0)

@@ -15,7 +15,8 @@ static const char *const path_keys[] = {"target", "emg", "synergies", "coeffs", 
                                         "bvh", "params", "truth"};
 enum { N_PATHS = sizeof path_keys / sizeof path_keys[0] };
 static const char *const other_keys[] = {"kind", "channels", "from", "to", "dt", "synergy_count",
-                                         "passes", "hold_arm", "mode", "adapt", "dof_weights"};
+                                         "passes", "hold_arm", "mode", "adapt", "dof_weights",
+                                         "emg_aligned", "load"};
 enum { N_OTHER = sizeof other_keys / sizeof other_keys[0] };
 
 static char **path_slot(msyn_batch_job *j, int k)
@@ -47,6 +48,52 @@ typedef struct entry {
 static int one_of(const char *v, const char *a, const char *b, const char *c)
 {
     return !strcmp(v, a) || !strcmp(v, b) || (c && !strcmp(v, c));
+}
+
+// Two numbers [a, b] with a < b (and a > 0 if positive) into out; 0 or -1.
+static int pair(json_object *v, int positive, double *out)
+{
+    if (!json_object_is_type(v, json_type_array) || json_object_array_length(v) != 2)
+        return -1;
+    for (int i = 0; i < 2; i++) {
+        json_object *x = json_object_array_get_idx(v, i);
+        if (!json_object_is_type(x, json_type_double) && !json_object_is_type(x, json_type_int))
+            return -1;
+        out[i] = json_object_get_double(x);
+    }
+    return isfinite(out[0]) && isfinite(out[1]) && out[0] < out[1] && (!positive || out[0] > 0)
+               ? 0 : -1;
+}
+
+// "load": {"mass", "window", "bounds", "body"} into j; NULL or what is wrong.
+static const char *set_load(msyn_batch_job *j, json_object *v)
+{
+    json_object *m, *w, *b, *body;
+    if (!json_object_is_type(v, json_type_object) || !json_object_object_get_ex(v, "mass", &m) ||
+        !json_object_object_get_ex(v, "window", &w))
+        return "load must be {\"mass\": KG, \"window\": [T0, T1]} (\"bounds\", \"body\" optional)";
+    json_object_object_foreach(v, key, x) {
+        (void)x;
+        if (!one_of(key, "mass", "window", "bounds") && strcmp(key, "body"))
+            return "load: keys are mass, window, bounds, body";
+    }
+    j->load_mass = json_object_get_double(m);
+    if (!(json_object_is_type(m, json_type_double) || json_object_is_type(m, json_type_int)) ||
+        !(j->load_mass > 0 && isfinite(j->load_mass)))
+        return "load: mass must be a number of kg > 0";
+    if (pair(w, 0, j->load_window))
+        return "load: window must be [T0, T1] s with T0 < T1";
+    j->load_bounds[0] = j->load_bounds[1] = 0;
+    if (json_object_object_get_ex(v, "bounds", &b) && pair(b, 1, j->load_bounds))
+        return "load: bounds must be [LO, HI] kg with 0 < LO < HI";
+    j->load_body[0] = '\0';
+    if (json_object_object_get_ex(v, "body", &body)) {
+        if (!json_object_is_type(body, json_type_string) ||
+            strlen(json_object_get_string(body)) >= sizeof j->load_body)
+            return "load: body must be a body's name";
+        snprintf(j->load_body, sizeof j->load_body, "%s", json_object_get_string(body));
+    }
+    return NULL;
 }
 
 // One key's value into the job; 0 or MSYN_EINVAL with a message.
@@ -96,10 +143,13 @@ static int set_key(msyn_batch_job *j, const char *dir, const char *key, json_obj
             bad = is_count ? "synergy_count must be an integer 1..32" : "passes must be an integer 1..8";
         else
             *(is_count ? &j->synergy_count : &j->passes) = json_object_get_int(v);
-    } else if (!strcmp(key, "hold_arm")) {
+    } else if (!strcmp(key, "hold_arm") || !strcmp(key, "emg_aligned")) {
+        int hold = !strcmp(key, "hold_arm");
         if (t != json_type_boolean)
-            bad = "hold_arm must be true or false";
-        j->hold_arm = json_object_get_boolean(v);
+            bad = hold ? "hold_arm must be true or false" : "emg_aligned must be true or false";
+        *(hold ? &j->hold_arm : &j->emg_aligned) = json_object_get_boolean(v);
+    } else if (!strcmp(key, "load")) {
+        bad = set_load(j, v);
     } else {
         char *slot = !strcmp(key, "mode") ? j->mode : !strcmp(key, "adapt") ? j->adapt : j->dof_weights;
         int good = is_str && (!strcmp(key, "mode") ? one_of(s, "joint", "per-dof", NULL)

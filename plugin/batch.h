@@ -13,8 +13,10 @@
 // adds its value to msyn_batch_kind and its keys here): target, emg,
 // channels, synergies, coeffs, kinematics, bvh, params, truth (paths, relative
 // to the manifest's folder), from, to, dt, synergy_count, passes, hold_arm,
-// mode (joint | per-dof), adapt (penalised | dynamics | paper), dof_weights
-// (balanced | equal): the options of `msyn pipeline` of the same names.
+// emg_aligned, mode (joint | per-dof), adapt (penalised | dynamics | paper),
+// dof_weights (balanced | equal): the options of `msyn pipeline` of the same
+// names; load: {"mass": KG, "window": [T0, T1], "bounds": [LO, HI], "body": B}
+// (--load, --load-window, --load-bounds, --load-body; bounds and body optional).
 #ifndef MSYN_BATCH_H
 #define MSYN_BATCH_H
 
@@ -42,6 +44,10 @@ typedef struct msyn_batch_job {
     int synergy_count; ///< 0: by VAF
     int passes;        ///< 0: the adaptation's default
     int hold_arm;
+    int emg_aligned;   ///< the EMG shares the target's clock (--emg-aligned)
+    double load_mass;  ///< kg in the hand (0: none), over load_window (s, target file time)
+    double load_window[2], load_bounds[2]; ///< bounds {0, 0}: the mass stays
+    char load_body[48];                    ///< "" for r_hand
     char mode[16], adapt[16], dof_weights[16]; ///< "" for the defaults
 } msyn_batch_job;
 

@@ -78,6 +78,24 @@ static void test_manifest_checks(void **state)
     assert_string_equal(b.jobs[1].adapt, "paper");
     assert_true(b.jobs[0].to < 0 && b.jobs[1].to == 0.5);
     msyn_batch_free(&b);
+    // a real recording's keys: EMG on the motion's clock, a load in the hand
+    assert_int_equal(read_manifest("{\"jobs\": [{\"name\": \"lift\", \"target\": \"t.csv\","
+                                   " \"emg\": \"e.csv\", \"emg_aligned\": true, \"load\": {\"mass\": 1,"
+                                   " \"window\": [1.5, 4.2], \"bounds\": [0.2, 5], \"body\": \"r_hand\"}}]}",
+                                   &b, err, sizeof err), 0);
+    assert_int_equal(b.jobs[0].emg_aligned, 1);
+    assert_true(b.jobs[0].load_mass == 1 && b.jobs[0].load_window[1] == 4.2 &&
+                b.jobs[0].load_bounds[0] == 0.2);
+    assert_string_equal(b.jobs[0].load_body, "r_hand");
+    msyn_batch_free(&b);
+    expect_error("{\"jobs\": [{\"name\": \"a\", \"target\": \"t.csv\", \"emg\": \"e.csv\","
+                 " \"load\": {\"mass\": 1, \"window\": [4, 1]}}]}", "jobs[0] (a): load: window");
+    expect_error("{\"jobs\": [{\"name\": \"a\", \"target\": \"t.csv\", \"emg\": \"e.csv\","
+                 " \"load\": {\"mass\": 1, \"window\": [1, 4], \"bounds\": [0, 2]}}]}",
+                 "jobs[0] (a): load: bounds");
+    expect_error("{\"jobs\": [{\"name\": \"a\", \"target\": \"t.csv\", \"emg\": \"e.csv\","
+                 " \"load\": {\"mass\": 1, \"window\": [1, 4], \"size\": 2}}]}",
+                 "jobs[0] (a): load: keys are");
     expect_error("{\"jobs\": [{\"name\": \"a\", \"target\": \"t.csv\", \"emg\": \"e.csv\"},"
                  " {\"name\": \"b\", \"target\": \"t.csv\", \"emg\": \"e.csv\", \"tagret\": 1}]}",
                  "jobs[1] (b): unknown key \"tagret\"");
