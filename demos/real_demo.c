@@ -12,12 +12,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-// The bundled EMG's channels onto the six default muscles: the recorded arm
-// muscles for m1..m4; no wrist EMG was recorded, so the two wrist muscles take
-// the medial deltoid and the upper trapezius (stand-ins: see the README).
+// The bundled EMG's channels onto the shoulder-elbow set
+// (models/data/muscles/elbow_shoulder.json): the recorded deltoid heads, and
+// the biceps and triceps channels each feeding all the heads of their muscle
+// (no wrist EMG was recorded: the set has no wrist muscle, the wrist follows
+// the recording).
 static const char *const channels =
-    "Delt_ant_EMG1=m1,Delt_post_EMG3=m2,Biceps_EMG4=m3,Triceps_EMG5=m4,"
-    "Delt_med_EMG2=m5,Trap_sup_EMG6=m6";
+    "Delt_ant_EMG1=deltoid_anterior,Delt_post_EMG3=deltoid_posterior,Biceps_EMG4=BIClong,"
+    "Biceps_EMG4=BICshort,Biceps_EMG4=BRA,Triceps_EMG5=TRIlong,Triceps_EMG5=TRIlat,"
+    "Triceps_EMG5=TRImed";
 
 // When the box moves: every point labelled "boite:*", median speed above 20 mm/s.
 static int box_window(const msyn_c3d *c, double window[2], char *err, size_t n)
@@ -77,10 +80,13 @@ int msyn_real_demo(msyn_job *job)
     char dir[4096], err[512];
     if (msyn_data_path("pyomeca", dir, sizeof dir, err, sizeof err))
         return fprintf(stderr, "msyn demo: %s\n", err), MSYN_EXIT_BAD_INPUT;
-    static char target[4200], kin[4200], emg[4200];
+    static char target[4200], kin[4200], emg[4200], params[4096];
+    if (msyn_data_path("muscles/elbow_shoulder.json", params, sizeof params, err, sizeof err))
+        return fprintf(stderr, "msyn demo: %s\n", err), MSYN_EXIT_BAD_INPUT;
     int status = prepare(job, dir, target, kin, sizeof target);
     if (status)
         return status;
+    job->params = params;
     job->target = target;
     job->kinematics = kin;
     job->emg = msyn_cli_path(emg, sizeof emg, dir, "markers_analogs_emg.csv");

@@ -4,8 +4,10 @@
 // kinematics.csv in the output folder), the EMG chain and NMF on the same
 // recording with C(t) time-aligned with the motion (--emg-aligned), the box
 // held over the window its markers move in (core/motion_window.h), its mass
-// calibrated with the muscles; raw, calibrated and adapted replays as the main
-// demo reports them.
+// calibrated with the muscles; the shoulder-elbow muscle set
+// (models/data/muscles/elbow_shoulder.json) on shoulder and elbow flexion, the
+// wrist following the recording; raw, calibrated and adapted replays as the
+// main demo reports them.
 #ifndef MSYN_REAL_DEMO_H
 #define MSYN_REAL_DEMO_H
 
