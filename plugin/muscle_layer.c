@@ -335,6 +335,7 @@ msyn_model *msyn_model_create(const msyn_model_def *def, char *err, size_t err_l
             m->arm_sign[a] = ad->axis_sign;
             m->arm_q_rest[a] = ad->q_rest;
             m->arm_n_coef[a] = ad->n_coef;
+            m->polynomial_arms_ |= ad->n_coef > 0;
             memcpy(m->arm_coef[a], ad->coef, sizeof(double) * (size_t)ad->n_coef);
         }
         int first = m->arm_start[i];
@@ -544,6 +545,22 @@ static void add_joint_torques(const struct msyn_ode_joint *o, const double *torq
     }
 }
 
+// The net torques into ODE, then activation dynamics over dt (eq. 11).
+static int finish_apply(const msyn_model *m, msyn_state *s, double dt)
+{
+    for (int g = 0; g < m->n_ode_joints_; g++)
+        add_joint_torques(&m->ode_joints_[g], s->joint_torque);
+    if (s->mode == MSYN_INPUT_EXCITATION) {
+        if (s->factors.dt != dt) // a fixed step costs its exp() calls once
+            s->factors = msyn_activation_factors(&m->activation, dt);
+        for (int i = 0; i < m->n_muscles; i++)
+            msyn_activation_step_with(&m->activation, &s->factors, s->input[i], &s->neural[i],
+                                      &s->activation[i]);
+    }
+    s->time += dt;
+    return 0;
+}
+
 int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
 {
     int n = m->n_muscles, ng = m->n_ode_joints_;
@@ -562,6 +579,24 @@ int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
                      *restrict dl_m = s->fiber_velocity, *restrict force = s->force,
                      *restrict torque = s->torque, *restrict net = s->joint_torque;
     const int *restrict arm0 = m->arm_start, *restrict n_coef = m->arm_n_coef;
+    if (!m->polynomial_arms_) { // every muscle on one DOF, constant or linear r
+        for (int i = 0; i < n; i++) { // eqs. 3-7
+            double sg = sign[i];
+            q[i] = sg * angle[dof[i]];
+            qd[i] = sg * rate[dof[i]];
+            l_m[i] = msyn_fiber_length(&p[i], q[i]);
+            dl_m[i] = msyn_fiber_velocity(&p[i], q[i], qd[i]);
+        }
+        for (int i = 0; i < n; i++) // eq. 9
+            force[i] = msyn_muscle_force(&p[i], act[i], l_m[i], dl_m[i]);
+        for (int i = 0; i < n; i++) { // eq. 8
+            torque[i] = force[i] * msyn_moment_arm(&p[i], q[i]);
+            if (!isfinite(torque[i]))
+                return MSYN_EDIVERGED;
+            net[dof[i]] += sign[i] * torque[i];
+        }
+        return finish_apply(m, s, dt);
+    }
     for (int i = 0; i < n; i++) { // eqs. 3-7: DOF angle, fibre length and velocity
         double sg = sign[i];
         q[i] = sg * angle[dof[i]];
@@ -600,15 +635,5 @@ int msyn_apply(const msyn_model *m, msyn_state *s, double dt)
             net[m->arm_dof[a]] += m->arm_sign[a] * torque[i];
         }
     }
-    for (int g = 0; g < ng; g++)
-        add_joint_torques(&m->ode_joints_[g], s->joint_torque);
-    if (s->mode == MSYN_INPUT_EXCITATION) {
-        if (s->factors.dt != dt) // a fixed step costs its exp() calls once
-            s->factors = msyn_activation_factors(&m->activation, dt);
-        for (int i = 0; i < n; i++)
-            msyn_activation_step_with(&m->activation, &s->factors, s->input[i], &s->neural[i],
-                                      &s->activation[i]);
-    }
-    s->time += dt;
-    return 0;
+    return finish_apply(m, s, dt);
 }

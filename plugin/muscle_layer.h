@@ -119,6 +119,7 @@ typedef struct msyn_model {
     int *arm_n_coef;         ///< 0: params' moment_arm, moment_arm_slope, q_rest (the one-DOF form); else the polynomial's terms
     double (*arm_coef)[MSYN_MOMENT_ARM_TERMS]; ///< each arm's r(q) coefficients (when arm_n_coef > 0)
     int n_ode_joints_;       ///< distinct ODE joints (one read and one torque call each per step)
+    int polynomial_arms_;    ///< private: some muscle has polynomial arms (else msyn_apply's one-DOF loops)
     struct msyn_ode_joint *ode_joints_; ///< private to muscle_layer.c
 } msyn_model;
 
