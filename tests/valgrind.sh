@@ -1,5 +1,5 @@
 #!/bin/sh
-# valgrind --leak-check=full on msyn demo and msyn simulate (a small input):
+# valgrind --leak-check=full on the demo's pipeline (one pass) and msyn simulate (a small input):
 # any definite or possible leak outside the third-party caches listed in
 # tests/valgrind.supp, or any invalid read/write/free or use of an uninitialised
 # value, fails (exit 1). MSYN names the binary (default build/msyn).
@@ -24,7 +24,11 @@ vg() {
 }
 fail=0
 printf 'time_s,m1,m2,m3,m4,m5,m6\n0,0,0,0.3,0,0,0\n0.25,0,0,0,0.4,0,0\n0.5,0.1,0.1,0.1,0.1,0.1,0.1\n' > "$dir/a.csv"
-vg demo "$msyn" demo --out "$dir/demo"
+# the demo's pipeline on the bundled twin, one calibration + adaptation pass
+# (the demo keeps two: the same code, twice over)
+tw=models/data/twin
+vg demo "$msyn" pipeline --target $tw/target.csv --emg $tw/emg.csv --kinematics $tw/kinematics.csv \
+  --passes 1 --out "$dir/demo"
 vg simulate "$msyn" simulate --model arm --excitations "$dir/a.csv" --out "$dir/traj.csv"
 [ -s "$dir/traj.csv" ] && [ -s "$dir/demo/angles_adapted.png" ] || { echo "valgrind: outputs missing"; fail=1; }
 [ $fail = 0 ] && echo "valgrind: 2 passed, 0 failed" || echo "valgrind: failed"
