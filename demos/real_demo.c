@@ -80,7 +80,7 @@ int msyn_real_demo(msyn_job *job)
     char dir[4096], err[512];
     if (msyn_data_path("pyomeca", dir, sizeof dir, err, sizeof err))
         return fprintf(stderr, "msyn demo: %s\n", err), MSYN_EXIT_BAD_INPUT;
-    static char target[4200], kin[4200], emg[4200], params[4096];
+    char target[4200], kin[4200], emg[4200], params[4096]; // the job reads them before we return
     if (msyn_data_path("muscles/elbow_shoulder.json", params, sizeof params, err, sizeof err))
         return fprintf(stderr, "msyn demo: %s\n", err), MSYN_EXIT_BAD_INPUT;
     int status = prepare(job, dir, target, kin, sizeof target);

@@ -246,8 +246,6 @@ int msyn_pipeline_run(const msyn_pipeline_input *in, const msyn_pipeline_options
             rc = msyn_calibrate(&sim, model, st, in->C_init, dof, &co, &res->calib, err, n);
         if (!rc)
             store_params(model, &res->calibrated);
-        if (!rc && load)
-            res->load_mass = msyn_hand_load_get_def(load)->mass;
         if (!rc && msyn_throw_sim_run(&sim, model, st, in->C_init, mode, res->stage[1].q))
             rc = msyn_fail(err, n, MSYN_EDIVERGED, "calibrated replay diverged");
         if (!rc)
